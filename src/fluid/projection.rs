@@ -1,0 +1,102 @@
+//! Pressure projection.
+//!
+//! Given the predicted velocity $u^*$, solve for the pressure increment $\phi$ [Pa]
+//!
+//! $$\nabla_h^2 \phi = \frac{\alpha_0 \rho}{\Delta t}\, \nabla_h\cdot u^*,
+//!   \qquad u^{n+1} = u^* - \frac{\Delta t}{\alpha_0 \rho} \nabla_h \phi,$$
+//!
+//! with $\partial\phi/\partial n = 0$ at walls, so that $\nabla_h\cdot u^{n+1} = 0$ to the solver
+//! tolerance. Since $\nabla_h\cdot u^{n+1} = (\Delta t/\alpha_0\rho)\, r$ for the Poisson residual
+//! $r$, the tolerance is stated physically, $\max|\nabla\cdot u^{n+1}|\,\Delta t \le \epsilon$, and
+//! becomes $\max|r| \le \epsilon\, \alpha_0 \rho / \Delta t^2$.
+
+use crate::grid::{wrap_periodic, Centring, Field, Grid, Layout};
+use crate::parallel::{for_each_row, SharedMut};
+use crate::solvers::{AxisBc, Multigrid, MultigridSettings, SolveStats, StencilOperator};
+
+use super::divergence_field;
+
+/// The pressure Poisson operator, its multigrid workspace and the last increment.
+#[derive(Debug, Clone)]
+pub struct Projection {
+    operator: StencilOperator,
+    multigrid: Multigrid,
+    /// The last pressure increment $\phi$ [Pa].
+    pub increment: Field,
+    /// The divergence of the last predicted velocity, $\nabla\cdot u^*$ [1/s].
+    pub predicted_divergence: Field,
+    rhs: Field,
+    /// $\epsilon$ in $\max|\nabla\cdot u|\,\Delta t \le \epsilon$.
+    pub tolerance: f64,
+}
+
+impl Projection {
+    pub fn new(grid: &Grid, tolerance: f64) -> Self {
+        let layout = Layout::new(
+            grid.cells,
+            [Centring::Cell; 3],
+            std::array::from_fn(|a| grid.is_periodic(a)),
+        );
+        let bc = std::array::from_fn(|a| {
+            if grid.is_periodic(a) {
+                [AxisBc::Periodic; 2]
+            } else {
+                [AxisBc::Neumann; 2]
+            }
+        });
+        // A = -∇²: σ = 0, κ = 1.
+        let operator = StencilOperator::new(layout, grid.spacing, bc, 0.0, 1.0);
+        let multigrid = Multigrid::new(&operator, MultigridSettings::default());
+        Projection {
+            operator,
+            multigrid,
+            increment: Field::zeros(grid.cells),
+            predicted_divergence: Field::zeros(grid.cells),
+            rhs: Field::zeros(grid.cells),
+            tolerance,
+        }
+    }
+
+    /// Bytes of storage (fields and multigrid workspace).
+    pub fn bytes(&self) -> usize {
+        self.multigrid.bytes() + self.increment.bytes() + self.predicted_divergence.bytes() + self.rhs.bytes()
+    }
+
+    /// Projects `velocity` onto divergence-free fields; `alpha0` is the BDF coefficient of
+    /// $u^{n+1}$ and `density` $\rho$. The increment starts from zero.
+    pub fn project(&mut self, grid: &Grid, velocity: &mut [Field; 3], dt: f64, alpha0: f64, density: f64) -> SolveStats {
+        divergence_field(grid, velocity, &mut self.predicted_divergence);
+        // -∇²φ = -(α0 ρ / Δt) ∇·u*
+        let scale = -alpha0 * density / dt;
+        for (r, d) in self.rhs.data.iter_mut().zip(&self.predicted_divergence.data) {
+            *r = scale * d;
+        }
+        self.increment.fill(0.0);
+        let residual_tolerance = self.tolerance * alpha0 * density / (dt * dt);
+        let stats = self
+            .multigrid
+            .solve(&self.operator, &mut self.increment, &mut self.rhs, residual_tolerance);
+        wrap_periodic(&mut self.increment, self.operator.layout());
+        subtract_gradient(grid, &self.increment, dt / (alpha0 * density), velocity);
+        stats
+    }
+}
+
+/// $u_c \leftarrow u_c - s\, \partial_c \phi$ on every component's unknown faces.
+pub fn subtract_gradient(grid: &Grid, phi: &Field, scale: f64, velocity: &mut [Field; 3]) {
+    for (c, field) in velocity.iter_mut().enumerate() {
+        let layout = grid.face_layout(c);
+        let (lo, hi) = layout.range[0];
+        let stride = phi.stride(c);
+        let factor = scale / grid.spacing[c];
+        let fs = SharedMut::new(&mut field.data);
+        for_each_row(layout.rows_j(), layout.rows_k(), layout.unknowns(), |j, k| {
+            let row = phi.index(0, j, k);
+            for i in lo..=hi {
+                let n = row + i;
+                // SAFETY: each row task writes only its own row.
+                unsafe { fs.set(n, fs.get(n) - factor * (phi.data[n + stride] - phi.data[n])) };
+            }
+        });
+    }
+}

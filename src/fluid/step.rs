@@ -1,0 +1,226 @@
+//! One time step of the fluid (SBDF2 with incremental rotational projection):
+//!
+//! $$\frac{\alpha_0 u^* + \alpha_1 u^n + \alpha_2 u^{n-1}}{\Delta t}
+//!   = -(\beta_0 N^n + \beta_1 N^{n-1}) - \frac{\nabla p^n}{\rho} + \nu \nabla^2 u^* + \mathbf a,$$
+//!
+//! then the projection $u^{n+1} = u^* - \frac{\Delta t}{\alpha_0\rho}\nabla\phi$ and
+//! $p^{n+1} = p^n + \phi - \mu \nabla\cdot u^*$. With $\omega = \Delta t_n / \Delta t_{n-1}$,
+//! $\alpha_0 = \frac{1+2\omega}{1+\omega}$, $\alpha_1 = -(1+\omega)$,
+//! $\alpha_2 = \frac{\omega^2}{1+\omega}$, $\beta_0 = 1+\omega$, $\beta_1 = -\omega$; the first step
+//! is backward/forward Euler ($\alpha = (1, -1, 0)$, $\beta = (1, 0)$). The scheme is second-order
+//! in time. Central advection with this extrapolation is weakly unstable without viscosity
+//! (growth $1 + O(C^4)$ per step), so high cell-Reynolds flows want $C \lesssim 0.5$.
+
+use super::{advection, Projection, Viscous};
+use crate::grid::{fill_velocity_ghosts, wrap_periodic, Field, Grid};
+use crate::parallel::{for_each_row, SharedMut};
+use crate::solvers::SolveStats;
+
+/// Constant fluid properties.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FluidProperties {
+    /// $\rho$ [kg/m³].
+    pub density: f64,
+    /// $\mu$ [Pa s].
+    pub viscosity: f64,
+    /// Body acceleration on the fluid, gravity plus any driving force [m/s²].
+    pub acceleration: [f64; 3],
+}
+
+/// Solver tolerances, physically stated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolverTolerances {
+    /// $\max|\nabla\cdot u|\,\Delta t$ after each projection.
+    pub divergence: f64,
+    /// Relative max-norm residual of the viscous solve.
+    pub viscous: f64,
+}
+
+/// The evolving state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FluidState {
+    /// $u^n$ on the faces [m/s].
+    pub velocity: [Field; 3],
+    /// $p^n$ at cell centres [Pa].
+    pub pressure: Field,
+    /// $u^{n-1}$.
+    pub previous_velocity: [Field; 3],
+    /// $N^{n-1}$.
+    pub previous_advection: [Field; 3],
+    /// $t^n$ [s].
+    pub time: f64,
+    /// $n$.
+    pub step: u64,
+    /// $\Delta t_{n-1}$ (absent before the first step).
+    pub previous_dt: Option<f64>,
+}
+
+impl FluidState {
+    /// A fluid at rest.
+    pub fn at_rest(grid: &Grid) -> Self {
+        let zero = || std::array::from_fn(|_| Field::zeros(grid.cells));
+        FluidState {
+            velocity: zero(),
+            pressure: Field::zeros(grid.cells),
+            previous_velocity: zero(),
+            previous_advection: zero(),
+            time: 0.0,
+            step: 0,
+            previous_dt: None,
+        }
+    }
+}
+
+/// The BDF2 / extrapolation coefficients of one step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bdf2 {
+    pub alpha: [f64; 3],
+    pub beta: [f64; 2],
+}
+
+impl Bdf2 {
+    pub fn new(dt: f64, previous_dt: Option<f64>) -> Self {
+        match previous_dt {
+            None => Bdf2 {
+                alpha: [1.0, -1.0, 0.0],
+                beta: [1.0, 0.0],
+            },
+            Some(previous) => {
+                let w = dt / previous;
+                Bdf2 {
+                    alpha: [(1.0 + 2.0 * w) / (1.0 + w), -(1.0 + w), w * w / (1.0 + w)],
+                    beta: [1.0 + w, -w],
+                }
+            }
+        }
+    }
+}
+
+/// What a step did.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StepStats {
+    pub dt: f64,
+    pub pressure: SolveStats,
+    pub viscous: [SolveStats; 3],
+}
+
+/// Operators and work arrays of the fluid solver, allocated once.
+#[derive(Debug, Clone)]
+pub struct FluidSolver {
+    pub grid: Grid,
+    pub properties: FluidProperties,
+    viscous: Viscous,
+    pub projection: Projection,
+    advection: [Field; 3],
+    rhs: [Field; 3],
+}
+
+impl FluidSolver {
+    pub fn new(grid: Grid, properties: FluidProperties, tolerances: SolverTolerances) -> Self {
+        let nu = properties.viscosity / properties.density;
+        let viscous = Viscous::new(&grid, nu, tolerances.viscous);
+        let projection = Projection::new(&grid, tolerances.divergence);
+        let zero = || std::array::from_fn(|_| Field::zeros(grid.cells));
+        FluidSolver {
+            viscous,
+            projection,
+            advection: zero(),
+            rhs: zero(),
+            grid,
+            properties,
+        }
+    }
+
+    /// Bytes of solver storage (work arrays and multigrid workspaces), without the state.
+    pub fn bytes(&self) -> usize {
+        let fields: usize = self.advection.iter().chain(&self.rhs).map(Field::bytes).sum();
+        fields + self.viscous.bytes() + self.projection.bytes()
+    }
+
+    /// Advances `state` by `dt`.
+    pub fn step(&mut self, state: &mut FluidState, dt: f64) -> StepStats {
+        let grid = &self.grid;
+        let props = self.properties;
+        let coefficients = Bdf2::new(dt, state.previous_dt);
+
+        fill_velocity_ghosts(grid, &mut state.velocity);
+        advection(grid, &state.velocity, &mut self.advection);
+        wrap_periodic(&mut state.pressure, &grid.cell_layout());
+        assemble_rhs(grid, &props, state, &self.advection, &coefficients, dt, &mut self.rhs);
+
+        // u^{n-1} <- u^n; the initial guess for u* is the extrapolation β0 u^n + β1 u^{n-1}.
+        std::mem::swap(&mut state.previous_velocity, &mut state.velocity);
+        let [b0, b1] = coefficients.beta;
+        for (guess, current) in state.velocity.iter_mut().zip(&state.previous_velocity) {
+            for (g, u) in guess.data.iter_mut().zip(&current.data) {
+                *g = b0 * u + b1 * *g;
+            }
+        }
+        let viscous = self
+            .viscous
+            .solve(grid, &mut state.velocity, &mut self.rhs, coefficients.alpha[0] / dt);
+
+        let pressure = self
+            .projection
+            .project(grid, &mut state.velocity, dt, coefficients.alpha[0], props.density);
+        let mu = props.viscosity;
+        for ((p, phi), div) in state
+            .pressure
+            .data
+            .iter_mut()
+            .zip(&self.projection.increment.data)
+            .zip(&self.projection.predicted_divergence.data)
+        {
+            *p += phi - mu * div;
+        }
+
+        std::mem::swap(&mut state.previous_advection, &mut self.advection);
+        state.time += dt;
+        state.step += 1;
+        state.previous_dt = Some(dt);
+        fill_velocity_ghosts(grid, &mut state.velocity);
+        StepStats {
+            dt,
+            pressure,
+            viscous,
+        }
+    }
+}
+
+/// $b_c = -(\alpha_1 u^n + \alpha_2 u^{n-1})/\Delta t - (\beta_0 N^n + \beta_1 N^{n-1})
+/// - \partial_c p^n/\rho + a_c$ on each component's unknowns.
+fn assemble_rhs(
+    grid: &Grid,
+    props: &FluidProperties,
+    state: &FluidState,
+    advection: &[Field; 3],
+    coefficients: &Bdf2,
+    dt: f64,
+    rhs: &mut [Field; 3],
+) {
+    let [_, a1, a2] = coefficients.alpha;
+    let [b0, b1] = coefficients.beta;
+    let pressure = &state.pressure;
+    for (c, out) in rhs.iter_mut().enumerate() {
+        out.fill(0.0);
+        let layout = grid.face_layout(c);
+        let (lo, hi) = layout.range[0];
+        let stride = pressure.stride(c);
+        let grad_scale = 1.0 / (props.density * grid.spacing[c]);
+        let accel = props.acceleration[c];
+        let (u, u_old) = (&state.velocity[c].data, &state.previous_velocity[c].data);
+        let (n_now, n_old) = (&advection[c].data, &state.previous_advection[c].data);
+        let os = SharedMut::new(&mut out.data);
+        for_each_row(layout.rows_j(), layout.rows_k(), layout.unknowns(), |j, k| {
+            let row = pressure.index(0, j, k);
+            for i in lo..=hi {
+                let n = row + i;
+                let value = -(a1 * u[n] + a2 * u_old[n]) / dt - (b0 * n_now[n] + b1 * n_old[n])
+                    - grad_scale * (pressure.data[n + stride] - pressure.data[n])
+                    + accel;
+                // SAFETY: each row task writes only its own row.
+                unsafe { os.set(n, value) };
+            }
+        });
+    }
+}

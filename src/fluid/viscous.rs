@@ -1,0 +1,89 @@
+//! The implicit viscous solve, one Helmholtz problem per velocity component:
+//!
+//! $$\frac{\alpha_0}{\Delta t} u_c - \nu \nabla_h^2 u_c = b_c,$$
+//!
+//! solved by the multigrid engine with the stencil closures of `solvers::stencil`: no-slip walls
+//! impose $u_c = u_{w,c}$ through a second-order ghost, whose wall source
+//! $\nu\,\tfrac83 u_{w,c}/h^2$ is added to $b_c$ here; free-slip walls impose zero shear; the
+//! wall-normal component is held at zero on the wall. The time step never depends on $\nu$.
+
+use crate::grid::{Boundary, Centring, Field, Grid};
+use crate::solvers::{AxisBc, Multigrid, MultigridSettings, SolveStats, StencilOperator, WALL_SOURCE_FACTOR};
+
+/// The three component operators and their workspaces.
+#[derive(Debug, Clone)]
+pub struct Viscous {
+    operators: [StencilOperator; 3],
+    multigrid: [Multigrid; 3],
+    /// Relative tolerance: $\max|r| \le \epsilon \max|b|$.
+    pub tolerance: f64,
+}
+
+impl Viscous {
+    /// Operators for kinematic viscosity `nu` [m²/s].
+    pub fn new(grid: &Grid, nu: f64, tolerance: f64) -> Self {
+        let operators: [StencilOperator; 3] = std::array::from_fn(|c| {
+            let layout = grid.face_layout(c);
+            let bc = std::array::from_fn(|a| {
+                std::array::from_fn(|side| match (grid.boundaries[a][side], layout.centring[a]) {
+                    (Boundary::Periodic, _) => AxisBc::Periodic,
+                    (_, Centring::Node) => AxisBc::Dirichlet,
+                    (Boundary::Wall { .. }, Centring::Cell) => AxisBc::Dirichlet,
+                    (Boundary::FreeSlip, Centring::Cell) => AxisBc::Neumann,
+                })
+            });
+            StencilOperator::new(layout, grid.spacing, bc, 1.0, nu)
+        });
+        let multigrid = std::array::from_fn(|c| Multigrid::new(&operators[c], MultigridSettings::default()));
+        Viscous {
+            operators,
+            multigrid,
+            tolerance,
+        }
+    }
+
+    /// Bytes of multigrid workspace.
+    pub fn bytes(&self) -> usize {
+        self.multigrid.iter().map(Multigrid::bytes).sum()
+    }
+
+    /// Solves for each component, from the initial guess in `velocity`, with $\sigma =
+    /// \alpha_0/\Delta t$; `rhs` receives the wall sources.
+    pub fn solve(&mut self, grid: &Grid, velocity: &mut [Field; 3], rhs: &mut [Field; 3], sigma: f64) -> [SolveStats; 3] {
+        std::array::from_fn(|c| {
+            let operator = &mut self.operators[c];
+            operator.sigma = sigma;
+            add_wall_sources(grid, c, operator.kappa, &mut rhs[c]);
+            let scale = rhs[c].data.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let tolerance = (self.tolerance * scale).max(f64::MIN_POSITIVE);
+            self.multigrid[c].solve(operator, &mut velocity[c], &mut rhs[c], tolerance)
+        })
+    }
+}
+
+/// Adds $\kappa\,\tfrac83 u_{w,c}/h_a^2$ to the rows next to each moving no-slip wall.
+fn add_wall_sources(grid: &Grid, c: usize, kappa: f64, rhs: &mut Field) {
+    let layout = grid.face_layout(c);
+    for a in (0..3).filter(|&a| a != c) {
+        for side in 0..2 {
+            let Boundary::Wall { velocity } = grid.boundaries[a][side] else {
+                continue;
+            };
+            let source = kappa * WALL_SOURCE_FACTOR * velocity[c] / (grid.spacing[a] * grid.spacing[a]);
+            if source == 0.0 {
+                continue;
+            }
+            let row = if side == 0 { 1 } else { grid.cells[a] };
+            let mut ranges = layout.range;
+            ranges[a] = (row, row);
+            for k in ranges[2].0..=ranges[2].1 {
+                for j in ranges[1].0..=ranges[1].1 {
+                    for i in ranges[0].0..=ranges[0].1 {
+                        let n = rhs.index(i, j, k);
+                        rhs.data[n] += source;
+                    }
+                }
+            }
+        }
+    }
+}

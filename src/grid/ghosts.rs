@@ -1,0 +1,84 @@
+//! Ghost values of the velocity, for advection and output.
+//!
+//! Periodic axes copy the opposite layer: ghost $0 \leftarrow n$, ghost $n+1 \leftarrow 1$.
+//! At a wall the normal component is zero on the boundary face; a tangential component gets the
+//! linear ghost $u_g = 2 u_w - u_1$ (no-slip) or $u_g = u_1$ (free-slip). The viscous operator
+//! does not read these ghosts: it carries its own second-order wall closure (see
+//! `solvers::stencil`). Advection reads them only multiplied by a zero normal velocity.
+
+use super::{Boundary, Centring, Field, Grid};
+
+/// Fills the ghost layers (and the wall faces) of the three velocity components.
+pub fn fill_velocity_ghosts(grid: &Grid, velocity: &mut [Field; 3]) {
+    for (component, field) in velocity.iter_mut().enumerate() {
+        let layout = grid.face_layout(component);
+        wrap_periodic(field, &layout);
+        for axis in 0..3 {
+            let n = grid.cells[axis];
+            for side in 0..2 {
+                let boundary = grid.boundaries[axis][side];
+                match (boundary, layout.centring[axis]) {
+                    (Boundary::Periodic, _) => {}
+                    (_, Centring::Node) => {
+                        let face = if side == 0 { 0 } else { n };
+                        copy_layer(field, axis, face, |_| face, |_| 0.0);
+                        if side == 1 {
+                            copy_layer(field, axis, n + 1, |_| n + 1, |_| 0.0);
+                        }
+                    }
+                    (Boundary::Wall { velocity }, Centring::Cell) => {
+                        let (ghost, inside) = if side == 0 { (0, 1) } else { (n + 1, n) };
+                        let wall = velocity[component];
+                        copy_layer(field, axis, ghost, |_| inside, |v| 2.0 * wall - v);
+                    }
+                    (Boundary::FreeSlip, Centring::Cell) => {
+                        let (ghost, inside) = if side == 0 { (0, 1) } else { (n + 1, n) };
+                        copy_layer(field, axis, ghost, |_| inside, |v| v);
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Sets the layer `target` along `axis` to `map(value at layer source(target))`, over the whole
+/// padded extent of the other two axes (so edges and corners are filled too).
+fn copy_layer(
+    field: &mut Field,
+    axis: usize,
+    target: usize,
+    source: impl Fn(usize) -> usize,
+    map: impl Fn(f64) -> f64,
+) {
+    let dims = field.dims;
+    let (a1, a2) = match axis {
+        0 => (1, 2),
+        1 => (0, 2),
+        _ => (0, 1),
+    };
+    let from = source(target);
+    for q in 0..dims[a2] {
+        for p in 0..dims[a1] {
+            let mut dst = [0; 3];
+            dst[axis] = target;
+            dst[a1] = p;
+            dst[a2] = q;
+            let mut src = dst;
+            src[axis] = from;
+            let value = map(field.at(src[0], src[1], src[2]));
+            field.set(dst[0], dst[1], dst[2], value);
+        }
+    }
+}
+
+/// Copies the periodic ghost layers of a field with the given layout: ghost $0 \leftarrow n$,
+/// ghost $n+1 \leftarrow 1$ along every periodic axis with more than one cell.
+pub fn wrap_periodic(field: &mut Field, layout: &super::Layout) {
+    for axis in 0..3 {
+        let n = layout.cells[axis];
+        if layout.periodic[axis] {
+            copy_layer(field, axis, 0, |_| n, |v| v);
+            copy_layer(field, axis, n + 1, |_| 1, |v| v);
+        }
+    }
+}

@@ -1,0 +1,108 @@
+//! Deterministic parallel loops over grid rows.
+//!
+//! Every parallel kernel in `settle` iterates over *rows* (fixed `j, k`, all `i`), so that each
+//! output value is computed by exactly one task in a fixed order. Reductions are done per row and
+//! the row partials are then combined serially, in row order: the result is bit-for-bit the same
+//! whatever the number of threads.
+
+use rayon::prelude::*;
+
+/// Below this many cells a kernel runs serially: the scheduling overhead of rayon is larger than
+/// the work on the coarse multigrid levels.
+pub const PARALLEL_THRESHOLD: usize = 16_384;
+
+/// Calls `body(j, k)` for every row in `j_range × k_range`, in parallel when `cells` is large.
+pub fn for_each_row<F>(j_range: (usize, usize), k_range: (usize, usize), cells: usize, body: F)
+where
+    F: Fn(usize, usize) + Sync + Send,
+{
+    let (j0, j1) = j_range;
+    let (k0, k1) = k_range;
+    if j1 < j0 || k1 < k0 {
+        return;
+    }
+    let nj = j1 - j0 + 1;
+    let rows = nj * (k1 - k0 + 1);
+    let run = |r: usize| body(j0 + r % nj, k0 + r / nj);
+    if cells >= PARALLEL_THRESHOLD {
+        (0..rows).into_par_iter().for_each(run);
+    } else {
+        (0..rows).for_each(run);
+    }
+}
+
+/// Maps every row to a partial value with `body(j, k)` and returns the partials in row order.
+pub fn map_rows<T, F>(j_range: (usize, usize), k_range: (usize, usize), cells: usize, body: F) -> Vec<T>
+where
+    T: Send,
+    F: Fn(usize, usize) -> T + Sync + Send,
+{
+    let (j0, j1) = j_range;
+    let (k0, k1) = k_range;
+    if j1 < j0 || k1 < k0 {
+        return Vec::new();
+    }
+    let nj = j1 - j0 + 1;
+    let rows = nj * (k1 - k0 + 1);
+    let run = |r: usize| body(j0 + r % nj, k0 + r / nj);
+    if cells >= PARALLEL_THRESHOLD {
+        (0..rows).into_par_iter().map(run).collect()
+    } else {
+        (0..rows).map(run).collect()
+    }
+}
+
+/// Sum of row partials, combined serially in row order (deterministic).
+pub fn sum_rows<F>(j_range: (usize, usize), k_range: (usize, usize), cells: usize, body: F) -> f64
+where
+    F: Fn(usize, usize) -> f64 + Sync + Send,
+{
+    map_rows(j_range, k_range, cells, body).iter().sum()
+}
+
+/// Maximum of row partials (max is exact, so any order gives the same result).
+pub fn max_rows<F>(j_range: (usize, usize), k_range: (usize, usize), cells: usize, body: F) -> f64
+where
+    F: Fn(usize, usize) -> f64 + Sync + Send,
+{
+    map_rows(j_range, k_range, cells, body)
+        .into_iter()
+        .fold(0.0, f64::max)
+}
+
+/// A raw pointer into a field's storage that row tasks may share.
+///
+/// Safety contract: tasks write only to disjoint locations (each row writes its own cells, or a
+/// red-black sweep writes only cells of one colour while reading only cells of the other), so no
+/// location is written by two tasks or read while another task writes it.
+#[derive(Clone, Copy)]
+pub struct SharedMut(*mut f64);
+
+// SAFETY: see the contract above; the pointer is only dereferenced under it.
+unsafe impl Send for SharedMut {}
+// SAFETY: as above.
+unsafe impl Sync for SharedMut {}
+
+impl SharedMut {
+    pub fn new(data: &mut [f64]) -> Self {
+        SharedMut(data.as_mut_ptr())
+    }
+
+    /// Reads the value at `index`.
+    ///
+    /// # Safety
+    /// `index` is in bounds of the slice this was made from, and no other task writes it now.
+    #[inline(always)]
+    pub unsafe fn get(self, index: usize) -> f64 {
+        *self.0.add(index)
+    }
+
+    /// Writes the value at `index`.
+    ///
+    /// # Safety
+    /// `index` is in bounds, and no other task reads or writes it now.
+    #[inline(always)]
+    pub unsafe fn set(self, index: usize, value: f64) {
+        *self.0.add(index) = value;
+    }
+}

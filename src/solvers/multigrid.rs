@@ -1,0 +1,199 @@
+//! The geometric multigrid V-cycle, generic over the operator.
+//!
+//! For $A x = b$ on level $\ell$: pre-smooth, form $r = b - A x$, restrict $b_{\ell+1} = R r$,
+//! solve the coarse correction $A_{\ell+1} e = b_{\ell+1}$ by recursion from $e = 0$, prolong
+//! $x \leftarrow x + P e$, post-smooth. The coarsest level is solved by the operator itself.
+//! Singular operators (constant null space: periodic or all-Neumann Poisson) have the mean
+//! removed from the right-hand side before the solve and from the solution after every cycle.
+//!
+//! Convergence is judged in the max norm of the residual, which the caller states in physical
+//! terms (for the pressure, as $\max|\nabla\cdot u|\,\Delta t$).
+
+use crate::grid::Field;
+
+/// What the engine needs of an operator, level by level (level 0 is the finest).
+pub trait MultigridOperator: Sync {
+    /// Number of levels, at least 1.
+    fn levels(&self) -> usize;
+    /// Interior cell counts of `level` (fields are padded by one ghost layer).
+    fn cells(&self, level: usize) -> [usize; 3];
+    /// Writes $r = b - A x$ on the unknowns and returns $\max |r|$. May refresh `x`'s ghosts.
+    fn residual(&self, level: usize, x: &mut Field, b: &Field, r: &mut Field) -> f64;
+    /// Applies `sweeps` smoothing sweeps to $A x = b$.
+    fn smooth(&self, level: usize, x: &mut Field, b: &Field, sweeps: usize);
+    /// Solves $A x = b$ on the coarsest level (to an accuracy well below one V-cycle's error).
+    fn solve_coarsest(&self, x: &mut Field, b: &Field);
+    /// Restricts the residual of `fine_level` onto the right-hand side of `fine_level + 1`.
+    fn restrict(&self, fine_level: usize, fine: &Field, coarse: &mut Field);
+    /// Adds the prolonged correction of `fine_level + 1` to `fine`.
+    fn prolong_add(&self, fine_level: usize, coarse: &Field, fine: &mut Field);
+    /// Whether $A$ has the constant null space.
+    fn is_singular(&self) -> bool;
+    /// Removes the mean over the unknowns of `level`.
+    fn remove_mean(&self, level: usize, field: &mut Field);
+}
+
+/// Cycle parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MultigridSettings {
+    /// Smoothing sweeps before the coarse correction.
+    pub pre_sweeps: usize,
+    /// Smoothing sweeps after it.
+    pub post_sweeps: usize,
+    /// Most V-cycles per solve before it is reported as not converged.
+    pub max_cycles: usize,
+}
+
+impl Default for MultigridSettings {
+    fn default() -> Self {
+        MultigridSettings {
+            pre_sweeps: 2,
+            post_sweeps: 2,
+            max_cycles: 50,
+        }
+    }
+}
+
+/// What one solve did.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SolveStats {
+    /// V-cycles performed.
+    pub cycles: usize,
+    /// $\max|b - A x_0|$.
+    pub initial_residual: f64,
+    /// $\max|b - A x|$ at return.
+    pub final_residual: f64,
+    /// Whether `final_residual <= tolerance`.
+    pub converged: bool,
+}
+
+impl SolveStats {
+    /// Mean residual reduction per cycle, $(r_\text{final}/r_\text{initial})^{1/\text{cycles}}$.
+    pub fn convergence_factor(&self) -> f64 {
+        if self.cycles == 0 || self.initial_residual == 0.0 {
+            0.0
+        } else {
+            (self.final_residual / self.initial_residual).powf(1.0 / self.cycles as f64)
+        }
+    }
+}
+
+/// The V-cycle engine with its workspace, sized once for an operator's hierarchy.
+#[derive(Debug, Clone)]
+pub struct Multigrid {
+    pub settings: MultigridSettings,
+    /// Coarse-level corrections, levels 1.. (index 0 unused).
+    corrections: Vec<Field>,
+    /// Coarse-level right-hand sides, levels 1.. (index 0 unused).
+    rhs: Vec<Field>,
+    /// Residuals, all levels.
+    residuals: Vec<Field>,
+}
+
+impl Multigrid {
+    pub fn new(operator: &impl MultigridOperator, settings: MultigridSettings) -> Self {
+        let fields: Vec<Field> = (0..operator.levels())
+            .map(|level| Field::zeros(operator.cells(level)))
+            .collect();
+        let mut coarse = fields.clone();
+        coarse[0] = Field::zeros([0; 3]);
+        Multigrid {
+            settings,
+            corrections: coarse.clone(),
+            rhs: coarse,
+            residuals: fields,
+        }
+    }
+
+    /// Bytes of workspace.
+    pub fn bytes(&self) -> usize {
+        [&self.corrections, &self.rhs, &self.residuals]
+            .iter()
+            .flat_map(|v| v.iter())
+            .map(Field::bytes)
+            .sum()
+    }
+
+    /// Solves $A x = b$ from the initial guess in `x` until $\max|b - Ax| \le$ `tolerance` or
+    /// `max_cycles` V-cycles. For a singular operator the mean of `b` is removed first.
+    pub fn solve<O: MultigridOperator>(
+        &mut self,
+        operator: &O,
+        x: &mut Field,
+        b: &mut Field,
+        tolerance: f64,
+    ) -> SolveStats {
+        if operator.is_singular() {
+            operator.remove_mean(0, b);
+        }
+        let initial = operator.residual(0, x, b, &mut self.residuals[0]);
+        let mut stats = SolveStats {
+            cycles: 0,
+            initial_residual: initial,
+            final_residual: initial,
+            converged: initial <= tolerance,
+        };
+        while !stats.converged && stats.cycles < self.settings.max_cycles {
+            self.cycle(operator, x, b);
+            stats.cycles += 1;
+            stats.final_residual = operator.residual(0, x, b, &mut self.residuals[0]);
+            stats.converged = stats.final_residual <= tolerance;
+        }
+        stats
+    }
+
+    /// One V-cycle on the finest level, updating `x` in place.
+    pub fn cycle<O: MultigridOperator>(&mut self, operator: &O, x: &mut Field, b: &Field) {
+        v_cycle(
+            operator,
+            &self.settings,
+            0,
+            x,
+            b,
+            &mut self.corrections[1..],
+            &mut self.rhs[1..],
+            &mut self.residuals[..],
+        );
+        if operator.is_singular() {
+            operator.remove_mean(0, x);
+        }
+    }
+}
+
+/// The recursive V-cycle on `level`; the slices start at `level + 1` (corrections, rhs) and at
+/// `level` (residuals).
+#[allow(clippy::too_many_arguments)]
+fn v_cycle<O: MultigridOperator>(
+    operator: &O,
+    settings: &MultigridSettings,
+    level: usize,
+    x: &mut Field,
+    b: &Field,
+    corrections: &mut [Field],
+    rhs: &mut [Field],
+    residuals: &mut [Field],
+) {
+    if level + 1 == operator.levels() {
+        operator.solve_coarsest(x, b);
+        return;
+    }
+    operator.smooth(level, x, b, settings.pre_sweeps);
+    let (residual, coarser_residuals) = residuals.split_first_mut().expect("residual per level");
+    operator.residual(level, x, b, residual);
+    let (correction, coarser_corrections) = corrections.split_first_mut().expect("coarse level");
+    let (coarse_rhs, coarser_rhs) = rhs.split_first_mut().expect("coarse level");
+    operator.restrict(level, residual, coarse_rhs);
+    correction.fill(0.0);
+    v_cycle(
+        operator,
+        settings,
+        level + 1,
+        correction,
+        coarse_rhs,
+        coarser_corrections,
+        coarser_rhs,
+        coarser_residuals,
+    );
+    operator.prolong_add(level, correction, x);
+    operator.smooth(level, x, b, settings.post_sweeps);
+}

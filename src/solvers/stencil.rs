@@ -1,0 +1,334 @@
+//! The constant-coefficient operator $A x = \sigma x - \kappa \nabla_h^2 x$ on one staggered
+//! layout, with its multigrid hierarchy.
+//!
+//! $\nabla_h^2 = \sum_d L_d$ is axis-separable; along axis $d$ row $i$ reads
+//! $(L_d x)_i = a^-_i x_{i-1} + a^0_i x_i + a^+_i x_{i+1}$, interior $(1, -2, 1)/h^2$. Boundary
+//! rows close the stencil:
+//!
+//! * **Neumann** (cell-centred, pressure or free-slip tangential velocity), ghost $x_0 = x_1$:
+//!   $a^- = 0$, $a^0 = -1/h^2$.
+//! * **Dirichlet** on a cell-centred axis (no-slip tangential velocity, wall value $x_w$ half a
+//!   cell away): the quadratic ghost $x_0 = (8 x_w - 6 x_1 + x_2)/3$, exact for parabolas, gives
+//!   $a^- = 0$, $a^0 = -4/h^2$, $a^+ = \tfrac43/h^2$ and a source $\tfrac83 x_w / h^2$ that the
+//!   caller moves to the right-hand side (`WALL_SOURCE_FACTOR`). The linear ghost $2x_w - x_1$
+//!   would leave an $O(h^2)$ offset of $h^2/H^2$ of the centre velocity in plane Poiseuille flow.
+//! * **Dirichlet** on a node-centred axis (normal velocity at a wall): the wall node is held at
+//!   zero and is not an unknown.
+//! * **Periodic**: ghosts are images; an axis of one cell drops out ($L_d = 0$).
+//!
+//! Smoothing is red-black Gauss–Seidel: cells of one colour read only cells of the other, so each
+//! half-sweep is order-independent and the result does not depend on the thread count. Coarse
+//! levels re-discretise the operator with their own spacing; the coarsest is solved by repeated
+//! sweeps.
+
+use super::hierarchy::coarsening_sequence;
+use super::multigrid::MultigridOperator;
+use super::transfer::{AxisTransfer, Taps};
+use crate::grid::{wrap_periodic, Centring, Field, Layout};
+use crate::parallel::{for_each_row, max_rows, sum_rows, SharedMut};
+
+/// The wall source of a no-slip row is `WALL_SOURCE_FACTOR * wall_value / h²`.
+pub const WALL_SOURCE_FACTOR: f64 = 8.0 / 3.0;
+
+/// The closure of one side of an axis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AxisBc {
+    Periodic,
+    Neumann,
+    Dirichlet,
+}
+
+/// The 1-D coefficients $a^-, a^0, a^+$ of one axis, by padded index.
+#[derive(Debug, Clone, PartialEq)]
+struct AxisStencil {
+    minus: Vec<f64>,
+    centre: Vec<f64>,
+    plus: Vec<f64>,
+}
+
+impl AxisStencil {
+    fn new(cells: usize, spacing: f64, centring: Centring, bc: [AxisBc; 2]) -> Self {
+        let n = cells;
+        let inv_h2 = 1.0 / (spacing * spacing);
+        let mut minus = vec![inv_h2; n + 2];
+        let mut centre = vec![-2.0 * inv_h2; n + 2];
+        let mut plus = vec![inv_h2; n + 2];
+        if bc[0] == AxisBc::Periodic && n == 1 {
+            minus[1] = 0.0;
+            centre[1] = 0.0;
+            plus[1] = 0.0;
+        } else if centring == Centring::Cell {
+            let rows = [(1usize, 0usize), (n, 1)];
+            for (row, side) in rows {
+                let (outer, inner) = if side == 0 {
+                    (&mut minus, &mut plus)
+                } else {
+                    (&mut plus, &mut minus)
+                };
+                match bc[side] {
+                    AxisBc::Periodic => {}
+                    AxisBc::Neumann => {
+                        outer[row] = 0.0;
+                        centre[row] += inv_h2;
+                    }
+                    AxisBc::Dirichlet => {
+                        outer[row] = 0.0;
+                        centre[row] -= 2.0 * inv_h2;
+                        inner[row] += inv_h2 / 3.0;
+                    }
+                }
+            }
+        }
+        // A node-centred axis needs no change: its wall nodes hold zero.
+        AxisStencil {
+            minus,
+            centre,
+            plus,
+        }
+    }
+}
+
+/// One level of the hierarchy.
+#[derive(Debug, Clone)]
+struct Level {
+    layout: Layout,
+    axes: [AxisStencil; 3],
+    /// Transfers to the next coarser level (absent on the coarsest).
+    to_coarser: Option<[AxisTransfer; 3]>,
+}
+
+/// $\sigma x - \kappa \nabla_h^2 x$ on a layout, with boundary closures per axis side.
+#[derive(Debug, Clone)]
+pub struct StencilOperator {
+    levels: Vec<Level>,
+    /// Coefficient of the identity [1/s for the viscous solve, 0 for pressure].
+    pub sigma: f64,
+    /// Coefficient of the Laplacian [m²/s for the viscous solve, 1 for pressure].
+    pub kappa: f64,
+    has_dirichlet: bool,
+}
+
+impl StencilOperator {
+    /// Builds the operator and its hierarchy for fields of `layout` with cell sizes `spacing`.
+    pub fn new(layout: Layout, spacing: [f64; 3], bc: [[AxisBc; 2]; 3], sigma: f64, kappa: f64) -> Self {
+        let sequence = coarsening_sequence(layout.cells, spacing, layout.periodic);
+        let mut levels: Vec<Level> = sequence
+            .iter()
+            .map(|&(cells, h, _)| {
+                let level_layout = Layout::new(cells, layout.centring, layout.periodic);
+                Level {
+                    layout: level_layout,
+                    axes: std::array::from_fn(|a| AxisStencil::new(cells[a], h[a], layout.centring[a], bc[a])),
+                    to_coarser: None,
+                }
+            })
+            .collect();
+        for l in 0..levels.len().saturating_sub(1) {
+            let halved = sequence[l + 1].2;
+            let cells = sequence[l].0;
+            levels[l].to_coarser = Some(std::array::from_fn(|a| {
+                AxisTransfer::new(cells[a], halved[a], layout.centring[a], bc[a])
+            }));
+        }
+        let has_dirichlet = bc.iter().flatten().any(|&b| b == AxisBc::Dirichlet);
+        StencilOperator {
+            levels,
+            sigma,
+            kappa,
+            has_dirichlet,
+        }
+    }
+
+    /// The finest layout.
+    pub fn layout(&self) -> &Layout {
+        &self.levels[0].layout
+    }
+
+    /// Writes $y = A x$ on the finest level's unknowns (refreshing `x`'s periodic ghosts).
+    pub fn apply(&self, x: &mut Field, y: &mut Field) {
+        let zero = Field::zeros(self.levels[0].layout.cells);
+        self.residual(0, x, &zero, y);
+        y.data.iter_mut().for_each(|v| *v = -*v);
+    }
+
+    /// One red-black half-sweep of `colour` on `level`.
+    fn half_sweep(&self, level: usize, x: &mut Field, b: &Field, colour: usize) {
+        let lv = &self.levels[level];
+        let layout = &lv.layout;
+        let (lo, hi) = layout.range[0];
+        let [ax, ay, az] = &lv.axes;
+        let (sx, sy, sz) = (x.stride(0), x.stride(1), x.stride(2));
+        let (sigma, kappa) = (self.sigma, self.kappa);
+        let xs = SharedMut::new(&mut x.data);
+        let cells = layout.unknowns();
+        for_each_row(layout.rows_j(), layout.rows_k(), cells, |j, k| {
+            let row = b.index(0, j, k);
+            let diag_yz = ay.centre[j] + az.centre[k];
+            let (my, py, mz, pz) = (ay.minus[j], ay.plus[j], az.minus[k], az.plus[k]);
+            let first = if (lo + j + k) % 2 == colour { lo } else { lo + 1 };
+            let mut i = first;
+            while i <= hi {
+                let n = row + i;
+                // SAFETY: cell n has `colour`; its neighbours have the other colour (periodic
+                // axes have even counts or one cell), and only `colour` cells are written now.
+                unsafe {
+                    let off = ax.minus[i] * xs.get(n - sx)
+                        + ax.plus[i] * xs.get(n + sx)
+                        + my * xs.get(n - sy)
+                        + py * xs.get(n + sy)
+                        + mz * xs.get(n - sz)
+                        + pz * xs.get(n + sz);
+                    let diag = sigma - kappa * (ax.centre[i] + diag_yz);
+                    xs.set(n, (b.data[n] + kappa * off) / diag);
+                }
+                i += 2;
+            }
+        });
+        wrap_periodic(x, layout);
+    }
+
+    fn sum_over_unknowns(&self, level: usize, field: &Field) -> f64 {
+        let layout = &self.levels[level].layout;
+        let (lo, hi) = layout.range[0];
+        sum_rows(layout.rows_j(), layout.rows_k(), layout.unknowns(), |j, k| {
+            let row = field.index(0, j, k);
+            field.data[row + lo..=row + hi].iter().sum()
+        })
+    }
+}
+
+fn tensor_taps(t: &[AxisTransfer; 3], which: fn(&AxisTransfer) -> &Vec<Taps>, i: usize, j: usize, k: usize) -> [Taps; 3] {
+    [which(&t[0])[i], which(&t[1])[j], which(&t[2])[k]]
+}
+
+impl MultigridOperator for StencilOperator {
+    fn levels(&self) -> usize {
+        self.levels.len()
+    }
+
+    fn cells(&self, level: usize) -> [usize; 3] {
+        self.levels[level].layout.cells
+    }
+
+    fn residual(&self, level: usize, x: &mut Field, b: &Field, r: &mut Field) -> f64 {
+        let lv = &self.levels[level];
+        let layout = &lv.layout;
+        wrap_periodic(x, layout);
+        let (lo, hi) = layout.range[0];
+        let [ax, ay, az] = &lv.axes;
+        let (sx, sy, sz) = (x.stride(0), x.stride(1), x.stride(2));
+        let (sigma, kappa) = (self.sigma, self.kappa);
+        let rs = SharedMut::new(&mut r.data);
+        let x = &*x;
+        max_rows(layout.rows_j(), layout.rows_k(), layout.unknowns(), |j, k| {
+            let row = x.index(0, j, k);
+            let cyz = ay.centre[j] + az.centre[k];
+            let (my, py, mz, pz) = (ay.minus[j], ay.plus[j], az.minus[k], az.plus[k]);
+            let mut max = 0.0f64;
+            for i in lo..=hi {
+                let n = row + i;
+                let d = &x.data;
+                let laplacian = ax.minus[i] * d[n - sx]
+                    + ax.plus[i] * d[n + sx]
+                    + my * d[n - sy]
+                    + py * d[n + sy]
+                    + mz * d[n - sz]
+                    + pz * d[n + sz]
+                    + (ax.centre[i] + cyz) * d[n];
+                let value = b.data[n] - (sigma * d[n] - kappa * laplacian);
+                // SAFETY: each row task writes only its own row of r.
+                unsafe { rs.set(n, value) };
+                max = max.max(value.abs());
+            }
+            max
+        })
+    }
+
+    fn smooth(&self, level: usize, x: &mut Field, b: &Field, sweeps: usize) {
+        wrap_periodic(x, &self.levels[level].layout);
+        for _ in 0..sweeps {
+            self.half_sweep(level, x, b, 0);
+            self.half_sweep(level, x, b, 1);
+        }
+    }
+
+    fn solve_coarsest(&self, x: &mut Field, b: &Field) {
+        let level = self.levels.len() - 1;
+        let longest = *self.levels[level].layout.cells.iter().max().unwrap_or(&1);
+        let sweeps = (4 * longest * longest).clamp(20, 2000);
+        self.smooth(level, x, b, sweeps);
+        if self.is_singular() {
+            self.remove_mean(level, x);
+        }
+    }
+
+    fn restrict(&self, fine_level: usize, fine: &Field, coarse: &mut Field) {
+        let transfer = self.levels[fine_level].to_coarser.as_ref().expect("a coarser level");
+        let layout = &self.levels[fine_level + 1].layout;
+        let (lo, hi) = layout.range[0];
+        let cs = SharedMut::new(&mut coarse.data);
+        let coarse_index = |i: usize, j: usize, k: usize| i + (layout.cells[0] + 2) * (j + (layout.cells[1] + 2) * k);
+        for_each_row(layout.rows_j(), layout.rows_k(), layout.unknowns(), |j, k| {
+            for i in lo..=hi {
+                let [tx, ty, tz] = tensor_taps(transfer, |t| &t.restrict, i, j, k);
+                let mut sum = 0.0;
+                for c in 0..tz.len {
+                    for b in 0..ty.len {
+                        let wyz = ty.weight[b] * tz.weight[c];
+                        for a in 0..tx.len {
+                            sum += tx.weight[a] * wyz * fine.at(tx.index[a], ty.index[b], tz.index[c]);
+                        }
+                    }
+                }
+                // SAFETY: each row task writes only its own row.
+                unsafe { cs.set(coarse_index(i, j, k), sum) };
+            }
+        });
+    }
+
+    fn prolong_add(&self, fine_level: usize, coarse: &Field, fine: &mut Field) {
+        let transfer = self.levels[fine_level].to_coarser.as_ref().expect("a coarser level");
+        let layout = &self.levels[fine_level].layout;
+        let (lo, hi) = layout.range[0];
+        let dims = fine.dims;
+        let fs = SharedMut::new(&mut fine.data);
+        for_each_row(layout.rows_j(), layout.rows_k(), layout.unknowns(), |j, k| {
+            for i in lo..=hi {
+                let [tx, ty, tz] = tensor_taps(transfer, |t| &t.prolong, i, j, k);
+                let mut sum = 0.0;
+                for c in 0..tz.len {
+                    for b in 0..ty.len {
+                        let wyz = ty.weight[b] * tz.weight[c];
+                        for a in 0..tx.len {
+                            sum += tx.weight[a] * wyz * coarse.at(tx.index[a], ty.index[b], tz.index[c]);
+                        }
+                    }
+                }
+                let n = i + dims[0] * (j + dims[1] * k);
+                // SAFETY: each row task reads and writes only its own row of `fine`.
+                unsafe { fs.set(n, fs.get(n) + sum) };
+            }
+        });
+        wrap_periodic(fine, layout);
+    }
+
+    fn is_singular(&self) -> bool {
+        self.sigma == 0.0 && !self.has_dirichlet
+    }
+
+    fn remove_mean(&self, level: usize, field: &mut Field) {
+        let layout = self.levels[level].layout;
+        let mean = self.sum_over_unknowns(level, field) / layout.unknowns() as f64;
+        let (lo, hi) = layout.range[0];
+        let dims = field.dims;
+        let fs = SharedMut::new(&mut field.data);
+        for_each_row(layout.rows_j(), layout.rows_k(), layout.unknowns(), |j, k| {
+            let row = dims[0] * (j + dims[1] * k);
+            for i in lo..=hi {
+                // SAFETY: each row task writes only its own row.
+                unsafe { fs.set(row + i, fs.get(row + i) - mean) };
+            }
+        });
+        wrap_periodic(field, &layout);
+    }
+}

@@ -1,0 +1,107 @@
+//! Named validation cases: each runs the solver on a published or analytic problem and compares
+//! one measured figure with the reference value. `settle verify` prints them; the integration
+//! tests in `tests/` call the same functions and assert the same criteria.
+
+mod cavity;
+mod multigrid;
+mod poiseuille;
+mod taylor_green;
+
+pub use cavity::{ghia_re1000_centreline, ghia_re100_centreline, GHIA_RE100_U, GHIA_RE1000_U};
+pub use multigrid::{multigrid_neumann_64, multigrid_periodic_64, projection_divergence};
+pub use poiseuille::poiseuille_profile;
+pub use taylor_green::{taylor_green_spatial_order, taylor_green_temporal_order};
+
+use serde::Serialize;
+
+/// The result of one validation case.
+#[derive(Debug, Clone, Serialize)]
+pub struct Outcome {
+    /// Case name.
+    pub name: String,
+    /// What was measured, with its unit or normalisation.
+    pub quantity: String,
+    pub measured: f64,
+    /// The published (or analytic, or required) value it is compared with.
+    pub reference: f64,
+    /// |measured − reference|, in the quantity's units (or relative, when `quantity` says so).
+    pub error: f64,
+    /// The pass criterion in words.
+    pub criterion: String,
+    pub passed: bool,
+    /// Where the reference comes from.
+    pub source: String,
+    /// Extra figures (per-resolution errors, iteration counts).
+    pub detail: String,
+    /// Wall time of the case [s].
+    pub seconds: f64,
+}
+
+/// A registered case.
+pub struct Case {
+    pub name: &'static str,
+    /// Quick cases together run in well under a minute.
+    pub quick: bool,
+    pub summary: &'static str,
+    pub run: fn() -> Outcome,
+}
+
+/// Every validation case, in the order `settle verify` runs them.
+pub fn registry() -> Vec<Case> {
+    vec![
+        Case {
+            name: "multigrid_periodic_64",
+            quick: true,
+            summary: "V-cycle residual reduction, 64³ periodic Poisson, random rhs (≤ 0.15)",
+            run: multigrid_periodic_64,
+        },
+        Case {
+            name: "multigrid_neumann_64",
+            quick: true,
+            summary: "V-cycle residual reduction, 64³ all-Neumann Poisson, random rhs (≤ 0.15)",
+            run: multigrid_neumann_64,
+        },
+        Case {
+            name: "projection_divergence",
+            quick: true,
+            summary: "max|∇·u|Δt after projecting a random 64³ field between walls (≤ 1e-10)",
+            run: projection_divergence,
+        },
+        Case {
+            name: "taylor_green_spatial_order",
+            quick: true,
+            summary: "Taylor–Green vortex, observed spatial order on 16², 32², 64² (≥ 1.9)",
+            run: taylor_green_spatial_order,
+        },
+        Case {
+            name: "taylor_green_temporal_order",
+            quick: true,
+            summary: "Taylor–Green vortex, observed temporal order, Δt halved 3 times (≥ 1.8)",
+            run: taylor_green_temporal_order,
+        },
+        Case {
+            name: "poiseuille_profile",
+            quick: true,
+            summary: "plane Poiseuille flow, 16 cells across, max error vs parabola (≤ 0.1 %)",
+            run: poiseuille_profile,
+        },
+        Case {
+            name: "ghia_re100_centreline",
+            quick: false,
+            summary: "lid-driven cavity Re 100, 128², u on x = 0.5 vs Ghia et al. 1982 (≤ 0.02)",
+            run: ghia_re100_centreline,
+        },
+        Case {
+            name: "ghia_re1000_centreline",
+            quick: false,
+            summary: "lid-driven cavity Re 1000, 128², u on x = 0.5 vs Ghia et al. 1982 (≤ 0.02)",
+            run: ghia_re1000_centreline,
+        },
+    ]
+}
+
+/// A random number in $[-\tfrac12, \tfrac12)$ from a seeded, platform-independent generator.
+pub(crate) fn uniform(rng: &mut rand_chacha::ChaCha8Rng) -> f64 {
+    use rand_chacha::rand_core::RngCore;
+    (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64) - 0.5
+}

@@ -1,0 +1,151 @@
+//! Taylor–Green vortex, 2-D periodic $[0, 2\pi]^2$ (one periodic cell in z), reference
+//! `../shared/reference/VALIDATION.md` §5.3:
+//! $u = U \sin x \cos y\, F$, $v = -U \cos x \sin y\, F$,
+//! $p = \tfrac14 \rho U^2 (\cos 2x + \cos 2y) F^2$, $F = e^{-2\nu t}$ ($k = 1$).
+//!
+//! Spatial order: error at $t = 1$ on $16^2, 32^2, 64^2$ with $\Delta t \propto h$ (so the
+//! temporal error shrinks at the same rate). Temporal order: on $32^2$, the differences between
+//! solutions with $\Delta t$ halved three times, which cancels the spatial error.
+
+use super::Outcome;
+use crate::fluid::{FluidProperties, FluidSolver, FluidState, SolverTolerances};
+use crate::grid::{Boundary, Field, Grid};
+use std::f64::consts::PI;
+use std::time::Instant;
+
+const NU: f64 = 0.1;
+const T_END: f64 = 1.0;
+
+fn grid(n: usize) -> Grid {
+    let h = 2.0 * PI / n as f64;
+    Grid {
+        cells: [n, n, 1],
+        spacing: [h, h, h],
+        origin: [0.0; 3],
+        boundaries: [[Boundary::Periodic; 2]; 3],
+    }
+}
+
+/// Fills `u`, `v` at time `t` on their faces.
+fn exact_velocity(grid: &Grid, t: f64, velocity: &mut [Field; 3]) {
+    let h = grid.spacing[0];
+    let f = (-2.0 * NU * t).exp();
+    let n = grid.cells[0];
+    for j in 1..=n {
+        for i in 1..=n {
+            let (x_face, y_centre) = (i as f64 * h, (j as f64 - 0.5) * h);
+            velocity[0].set(i, j, 1, x_face.sin() * y_centre.cos() * f);
+            let (x_centre, y_face) = ((i as f64 - 0.5) * h, j as f64 * h);
+            velocity[1].set(i, j, 1, -x_centre.cos() * y_face.sin() * f);
+        }
+    }
+}
+
+/// Runs to `T_END` with `steps` steps on an `n²` grid and returns the final velocity.
+fn run(n: usize, steps: usize) -> [Field; 3] {
+    let grid = grid(n);
+    let props = FluidProperties {
+        density: 1.0,
+        viscosity: NU,
+        acceleration: [0.0; 3],
+    };
+    let tolerances = SolverTolerances {
+        divergence: 1e-13,
+        viscous: 1e-12,
+    };
+    let mut state = FluidState::at_rest(&grid);
+    exact_velocity(&grid, 0.0, &mut state.velocity);
+    let h = grid.spacing[0];
+    for j in 1..=n {
+        for i in 1..=n {
+            let (x, y) = ((i as f64 - 0.5) * h, (j as f64 - 0.5) * h);
+            state.pressure.set(i, j, 1, 0.25 * ((2.0 * x).cos() + (2.0 * y).cos()));
+        }
+    }
+    let mut solver = FluidSolver::new(grid, props, tolerances);
+    let dt = T_END / steps as f64;
+    for _ in 0..steps {
+        solver.step(&mut state, dt);
+    }
+    state.velocity
+}
+
+/// Max-norm difference of u and v over the unknowns (periodic: padded 1..=n).
+fn max_difference(n: usize, a: &[Field; 3], b: &[Field; 3]) -> f64 {
+    let mut max = 0.0f64;
+    for c in 0..2 {
+        for j in 1..=n {
+            for i in 1..=n {
+                max = max.max((a[c].at(i, j, 1) - b[c].at(i, j, 1)).abs());
+            }
+        }
+    }
+    max
+}
+
+fn order_outcome(name: &str, quantity: &str, orders: &[f64], required: f64, detail: String, start: Instant) -> Outcome {
+    let measured = orders.iter().cloned().fold(f64::INFINITY, f64::min);
+    Outcome {
+        name: name.into(),
+        quantity: quantity.into(),
+        measured,
+        reference: 2.0,
+        error: (2.0 - measured).abs(),
+        criterion: format!("≥ {required}"),
+        passed: measured >= required,
+        source: "Taylor–Green vortex, exact solution (VALIDATION.md §5.3)".into(),
+        detail,
+        seconds: start.elapsed().as_secs_f64(),
+    }
+}
+
+/// Observed spatial order, min over the two refinements 16→32→64.
+pub fn taylor_green_spatial_order() -> Outcome {
+    let start = Instant::now();
+    let resolutions = [16usize, 32, 64];
+    let errors: Vec<f64> = resolutions
+        .iter()
+        .map(|&n| {
+            // Δt = 0.25 h / U: CFL 0.5 in 2-D.
+            let steps = (T_END / (0.25 * 2.0 * PI / n as f64)).ceil() as usize;
+            let numerical = run(n, steps);
+            let mut exact: [Field; 3] = std::array::from_fn(|_| Field::zeros([n, n, 1]));
+            exact_velocity(&grid(n), T_END, &mut exact);
+            max_difference(n, &numerical, &exact)
+        })
+        .collect();
+    let orders: Vec<f64> = errors.windows(2).map(|e| (e[0] / e[1]).log2()).collect();
+    let detail = format!(
+        "max-norm errors (16², 32², 64²): {:.3e} {:.3e} {:.3e}; orders {:.3} {:.3}",
+        errors[0], errors[1], errors[2], orders[0], orders[1]
+    );
+    order_outcome(
+        "taylor_green_spatial_order",
+        "observed spatial order of the velocity error at t = 1 (min of two refinements)",
+        &orders,
+        1.9,
+        detail,
+        start,
+    )
+}
+
+/// Observed temporal order on 32², Δt = 1/20, 1/40, 1/80, 1/160.
+pub fn taylor_green_temporal_order() -> Outcome {
+    let start = Instant::now();
+    let n = 32;
+    let solutions: Vec<[Field; 3]> = [20usize, 40, 80, 160].iter().map(|&s| run(n, s)).collect();
+    let differences: Vec<f64> = solutions.windows(2).map(|w| max_difference(n, &w[0], &w[1])).collect();
+    let orders: Vec<f64> = differences.windows(2).map(|d| (d[0] / d[1]).log2()).collect();
+    let detail = format!(
+        "successive differences (Δt = 1/20…1/160): {:.3e} {:.3e} {:.3e}; orders {:.3} {:.3}",
+        differences[0], differences[1], differences[2], orders[0], orders[1]
+    );
+    order_outcome(
+        "taylor_green_temporal_order",
+        "observed temporal order of the velocity at t = 1 (min of two refinements)",
+        &orders,
+        1.8,
+        detail,
+        start,
+    )
+}

@@ -3,6 +3,12 @@
 
 pub mod grid;
 pub mod parallel;
+pub mod run;
 pub mod solvers;
+pub mod bench;
+pub mod cli;
+pub mod config;
 pub mod fluid;
+pub mod io;
+pub mod observe;
 pub mod verify;

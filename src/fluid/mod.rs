@@ -17,6 +17,6 @@ mod viscous;
 pub use advection::advection;
 pub use diagnostics::{divergence_field, kinetic_energy, max_divergence, max_speed_per_axis, cfl_number};
 pub use projection::Projection;
-pub use step::{Bdf2, FluidProperties, FluidSolver, FluidState, SolverTolerances, StepStats};
+pub use step::{Bdf2, FluidProperties, FluidSolver, FluidState, SolverSettings, StepStats};
 pub use timestep::cfl_time_step;
 pub use viscous::Viscous;

@@ -31,7 +31,7 @@ pub struct Projection {
 }
 
 impl Projection {
-    pub fn new(grid: &Grid, tolerance: f64) -> Self {
+    pub fn new(grid: &Grid, tolerance: f64, max_cycles: usize) -> Self {
         let layout = Layout::new(
             grid.cells,
             [Centring::Cell; 3],
@@ -46,7 +46,11 @@ impl Projection {
         });
         // A = -∇²: σ = 0, κ = 1.
         let operator = StencilOperator::new(layout, grid.spacing, bc, 0.0, 1.0);
-        let multigrid = Multigrid::new(&operator, MultigridSettings::default());
+        let settings = MultigridSettings {
+            max_cycles,
+            ..MultigridSettings::default()
+        };
+        let multigrid = Multigrid::new(&operator, settings);
         Projection {
             operator,
             multigrid,
@@ -63,7 +67,8 @@ impl Projection {
     }
 
     /// Projects `velocity` onto divergence-free fields; `alpha0` is the BDF coefficient of
-    /// $u^{n+1}$ and `density` $\rho$. The increment starts from zero.
+    /// $u^{n+1}$ and `density` $\rho$. The solve starts from the previous increment, which
+    /// changes little from step to step.
     pub fn project(&mut self, grid: &Grid, velocity: &mut [Field; 3], dt: f64, alpha0: f64, density: f64) -> SolveStats {
         divergence_field(grid, velocity, &mut self.predicted_divergence);
         // -∇²φ = -(α0 ρ / Δt) ∇·u*
@@ -71,7 +76,6 @@ impl Projection {
         for (r, d) in self.rhs.data.iter_mut().zip(&self.predicted_divergence.data) {
             *r = scale * d;
         }
-        self.increment.fill(0.0);
         let residual_tolerance = self.tolerance * alpha0 * density / (dt * dt);
         let stats = self
             .multigrid

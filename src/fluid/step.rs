@@ -27,13 +27,15 @@ pub struct FluidProperties {
     pub acceleration: [f64; 3],
 }
 
-/// Solver tolerances, physically stated.
+/// Solver tolerances, physically stated, and the cycle limit.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SolverTolerances {
+pub struct SolverSettings {
     /// $\max|\nabla\cdot u|\,\Delta t$ after each projection.
-    pub divergence: f64,
+    pub divergence_tolerance: f64,
     /// Relative max-norm residual of the viscous solve.
-    pub viscous: f64,
+    pub viscous_tolerance: f64,
+    /// Most V-cycles per solve; a solve that needs more is reported as not converged.
+    pub max_cycles: usize,
 }
 
 /// The evolving state.
@@ -116,10 +118,10 @@ pub struct FluidSolver {
 }
 
 impl FluidSolver {
-    pub fn new(grid: Grid, properties: FluidProperties, tolerances: SolverTolerances) -> Self {
+    pub fn new(grid: Grid, properties: FluidProperties, settings: SolverSettings) -> Self {
         let nu = properties.viscosity / properties.density;
-        let viscous = Viscous::new(&grid, nu, tolerances.viscous);
-        let projection = Projection::new(&grid, tolerances.divergence);
+        let viscous = Viscous::new(&grid, nu, settings.viscous_tolerance, settings.max_cycles);
+        let projection = Projection::new(&grid, settings.divergence_tolerance, settings.max_cycles);
         let zero = || std::array::from_fn(|_| Field::zeros(grid.cells));
         FluidSolver {
             viscous,

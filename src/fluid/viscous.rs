@@ -21,7 +21,7 @@ pub struct Viscous {
 
 impl Viscous {
     /// Operators for kinematic viscosity `nu` [m²/s].
-    pub fn new(grid: &Grid, nu: f64, tolerance: f64) -> Self {
+    pub fn new(grid: &Grid, nu: f64, tolerance: f64, max_cycles: usize) -> Self {
         let operators: [StencilOperator; 3] = std::array::from_fn(|c| {
             let layout = grid.face_layout(c);
             let bc = std::array::from_fn(|a| {
@@ -34,7 +34,13 @@ impl Viscous {
             });
             StencilOperator::new(layout, grid.spacing, bc, 1.0, nu)
         });
-        let multigrid = std::array::from_fn(|c| Multigrid::new(&operators[c], MultigridSettings::default()));
+        let multigrid = std::array::from_fn(|c| Multigrid::new(
+                &operators[c],
+                MultigridSettings {
+                    max_cycles,
+                    ..MultigridSettings::default()
+                },
+            ));
         Viscous {
             operators,
             multigrid,

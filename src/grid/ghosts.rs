@@ -50,29 +50,25 @@ fn copy_layer(
     source: impl Fn(usize) -> usize,
     map: impl Fn(f64) -> f64,
 ) {
-    let dims = field.dims;
-    let (a1, a2) = match axis {
-        0 => (1, 2),
-        1 => (0, 2),
-        _ => (0, 1),
+    let [d0, d1, d2] = field.dims;
+    // Blocks of contiguous values that make up one layer normal to `axis`.
+    let (blocks, block_stride, run) = match axis {
+        0 => (d1 * d2, d0, 1),
+        1 => (d2, d0 * d1, d0),
+        _ => (1, 0, d0 * d1),
     };
-    let from = source(target);
-    for q in 0..dims[a2] {
-        for p in 0..dims[a1] {
-            let mut dst = [0; 3];
-            dst[axis] = target;
-            dst[a1] = p;
-            dst[a2] = q;
-            let mut src = dst;
-            src[axis] = from;
-            let value = map(field.at(src[0], src[1], src[2]));
-            field.set(dst[0], dst[1], dst[2], value);
+    let stride = field.stride(axis);
+    let (to, from) = (target * stride, source(target) * stride);
+    for b in 0..blocks {
+        let base = b * block_stride;
+        for q in base..base + run {
+            field.data[q + to] = map(field.data[q + from]);
         }
     }
 }
 
 /// Copies the periodic ghost layers of a field with the given layout: ghost $0 \leftarrow n$,
-/// ghost $n+1 \leftarrow 1$ along every periodic axis with more than one cell.
+/// ghost $n+1 \leftarrow 1$ along every periodic axis.
 pub fn wrap_periodic(field: &mut Field, layout: &super::Layout) {
     for axis in 0..3 {
         let n = layout.cells[axis];

@@ -92,6 +92,9 @@ impl AxisStencil {
 #[derive(Debug, Clone)]
 struct Level {
     layout: Layout,
+    /// The layout whose periodic ghosts the stencil reads: periodic axes of more than one cell
+    /// (an axis of one cell drops out of the stencil, so its ghosts are never read).
+    ghosts: Layout,
     axes: [AxisStencil; 3],
     /// Transfers to the next coarser level (absent on the coarsest).
     to_coarser: Option<[AxisTransfer; 3]>,
@@ -116,8 +119,10 @@ impl StencilOperator {
             .iter()
             .map(|&(cells, h, _)| {
                 let level_layout = Layout::new(cells, layout.centring, layout.periodic);
+                let active = std::array::from_fn(|a| layout.periodic[a] && cells[a] > 1);
                 Level {
                     layout: level_layout,
+                    ghosts: Layout::new(cells, layout.centring, active),
                     axes: std::array::from_fn(|a| AxisStencil::new(cells[a], h[a], layout.centring[a], bc[a])),
                     to_coarser: None,
                 }
@@ -161,14 +166,25 @@ impl StencilOperator {
         let (sigma, kappa) = (self.sigma, self.kappa);
         let xs = SharedMut::new(&mut x.data);
         let cells = layout.unknowns();
+        // Interior rows along x share one diagonal; only the first and last differ.
+        let mid = (lo + 1).min(hi);
         for_each_row(layout.rows_j(), layout.rows_k(), cells, |j, k| {
             let row = b.index(0, j, k);
             let diag_yz = ay.centre[j] + az.centre[k];
+            let inverse = |i: usize| 1.0 / (sigma - kappa * (ax.centre[i] + diag_yz));
+            let (inv_lo, inv_mid, inv_hi) = (inverse(lo), inverse(mid), inverse(hi));
             let (my, py, mz, pz) = (ay.minus[j], ay.plus[j], az.minus[k], az.plus[k]);
             let first = if (lo + j + k) % 2 == colour { lo } else { lo + 1 };
             let mut i = first;
             while i <= hi {
                 let n = row + i;
+                let inv_diag = if i == lo {
+                    inv_lo
+                } else if i == hi {
+                    inv_hi
+                } else {
+                    inv_mid
+                };
                 // SAFETY: cell n has `colour`; its neighbours have the other colour (periodic
                 // axes have even counts or one cell), and only `colour` cells are written now.
                 unsafe {
@@ -178,13 +194,12 @@ impl StencilOperator {
                         + py * xs.get(n + sy)
                         + mz * xs.get(n - sz)
                         + pz * xs.get(n + sz);
-                    let diag = sigma - kappa * (ax.centre[i] + diag_yz);
-                    xs.set(n, (b.data[n] + kappa * off) / diag);
+                    xs.set(n, (b.data[n] + kappa * off) * inv_diag);
                 }
                 i += 2;
             }
         });
-        wrap_periodic(x, layout);
+        wrap_periodic(x, &lv.ghosts);
     }
 
     fn sum_over_unknowns(&self, level: usize, field: &Field) -> f64 {
@@ -197,8 +212,32 @@ impl StencilOperator {
     }
 }
 
-fn tensor_taps(t: &[AxisTransfer; 3], which: fn(&AxisTransfer) -> &Vec<Taps>, i: usize, j: usize, k: usize) -> [Taps; 3] {
-    [which(&t[0])[i], which(&t[1])[j], which(&t[2])[k]]
+/// The source rows (offset of padded i = 0, weight) of one target row: the tensor product of
+/// the y and z taps, at most 3 × 3.
+fn row_pairs(source: &Field, ty: &Taps, tz: &Taps) -> ([(usize, f64); 9], usize) {
+    let mut pairs = [(0usize, 0.0f64); 9];
+    let mut len = 0;
+    for c in 0..tz.len {
+        for b in 0..ty.len {
+            pairs[len] = (source.index(0, ty.index[b], tz.index[c]), ty.weight[b] * tz.weight[c]);
+            len += 1;
+        }
+    }
+    (pairs, len)
+}
+
+/// $\sum_\text{rows} w_\text{row} \sum_a w_a\, s[\text{row} + i_a]$.
+#[inline(always)]
+fn gather(source: &[f64], rows: &([(usize, f64); 9], usize), tx: &Taps) -> f64 {
+    let mut sum = 0.0;
+    for &(offset, weight) in &rows.0[..rows.1] {
+        let mut along = 0.0;
+        for a in 0..tx.len {
+            along += tx.weight[a] * source[offset + tx.index[a]];
+        }
+        sum += weight * along;
+    }
+    sum
 }
 
 impl MultigridOperator for StencilOperator {
@@ -213,7 +252,7 @@ impl MultigridOperator for StencilOperator {
     fn residual(&self, level: usize, x: &mut Field, b: &Field, r: &mut Field) -> f64 {
         let lv = &self.levels[level];
         let layout = &lv.layout;
-        wrap_periodic(x, layout);
+        wrap_periodic(x, &lv.ghosts);
         let (lo, hi) = layout.range[0];
         let [ax, ay, az] = &lv.axes;
         let (sx, sy, sz) = (x.stride(0), x.stride(1), x.stride(2));
@@ -245,7 +284,7 @@ impl MultigridOperator for StencilOperator {
     }
 
     fn smooth(&self, level: usize, x: &mut Field, b: &Field, sweeps: usize) {
-        wrap_periodic(x, &self.levels[level].layout);
+        wrap_periodic(x, &self.levels[level].ghosts);
         for _ in 0..sweeps {
             self.half_sweep(level, x, b, 0);
             self.half_sweep(level, x, b, 1);
@@ -265,23 +304,14 @@ impl MultigridOperator for StencilOperator {
     fn restrict(&self, fine_level: usize, fine: &Field, coarse: &mut Field) {
         let transfer = self.levels[fine_level].to_coarser.as_ref().expect("a coarser level");
         let layout = &self.levels[fine_level + 1].layout;
-        let (lo, hi) = layout.range[0];
+        let dims = coarse.dims;
         let cs = SharedMut::new(&mut coarse.data);
-        let coarse_index = |i: usize, j: usize, k: usize| i + (layout.cells[0] + 2) * (j + (layout.cells[1] + 2) * k);
         for_each_row(layout.rows_j(), layout.rows_k(), layout.unknowns(), |j, k| {
-            for i in lo..=hi {
-                let [tx, ty, tz] = tensor_taps(transfer, |t| &t.restrict, i, j, k);
-                let mut sum = 0.0;
-                for c in 0..tz.len {
-                    for b in 0..ty.len {
-                        let wyz = ty.weight[b] * tz.weight[c];
-                        for a in 0..tx.len {
-                            sum += tx.weight[a] * wyz * fine.at(tx.index[a], ty.index[b], tz.index[c]);
-                        }
-                    }
-                }
+            let rows = row_pairs(fine, &transfer[1].restrict[j], &transfer[2].restrict[k]);
+            let row = dims[0] * (j + dims[1] * k);
+            for i in layout.range[0].0..=layout.range[0].1 {
                 // SAFETY: each row task writes only its own row.
-                unsafe { cs.set(coarse_index(i, j, k), sum) };
+                unsafe { cs.set(row + i, gather(&fine.data, &rows, &transfer[0].restrict[i])) };
             }
         });
     }
@@ -289,27 +319,19 @@ impl MultigridOperator for StencilOperator {
     fn prolong_add(&self, fine_level: usize, coarse: &Field, fine: &mut Field) {
         let transfer = self.levels[fine_level].to_coarser.as_ref().expect("a coarser level");
         let layout = &self.levels[fine_level].layout;
-        let (lo, hi) = layout.range[0];
         let dims = fine.dims;
         let fs = SharedMut::new(&mut fine.data);
         for_each_row(layout.rows_j(), layout.rows_k(), layout.unknowns(), |j, k| {
-            for i in lo..=hi {
-                let [tx, ty, tz] = tensor_taps(transfer, |t| &t.prolong, i, j, k);
-                let mut sum = 0.0;
-                for c in 0..tz.len {
-                    for b in 0..ty.len {
-                        let wyz = ty.weight[b] * tz.weight[c];
-                        for a in 0..tx.len {
-                            sum += tx.weight[a] * wyz * coarse.at(tx.index[a], ty.index[b], tz.index[c]);
-                        }
-                    }
-                }
-                let n = i + dims[0] * (j + dims[1] * k);
+            let rows = row_pairs(coarse, &transfer[1].prolong[j], &transfer[2].prolong[k]);
+            let row = dims[0] * (j + dims[1] * k);
+            for i in layout.range[0].0..=layout.range[0].1 {
+                let n = row + i;
+                let correction = gather(&coarse.data, &rows, &transfer[0].prolong[i]);
                 // SAFETY: each row task reads and writes only its own row of `fine`.
-                unsafe { fs.set(n, fs.get(n) + sum) };
+                unsafe { fs.set(n, fs.get(n) + correction) };
             }
         });
-        wrap_periodic(fine, layout);
+        wrap_periodic(fine, &self.levels[fine_level].ghosts);
     }
 
     fn is_singular(&self) -> bool {
@@ -317,7 +339,7 @@ impl MultigridOperator for StencilOperator {
     }
 
     fn remove_mean(&self, level: usize, field: &mut Field) {
-        let layout = self.levels[level].layout;
+        let (layout, ghosts) = (self.levels[level].layout, self.levels[level].ghosts);
         let mean = self.sum_over_unknowns(level, field) / layout.unknowns() as f64;
         let (lo, hi) = layout.range[0];
         let dims = field.dims;
@@ -329,6 +351,6 @@ impl MultigridOperator for StencilOperator {
                 unsafe { fs.set(row + i, fs.get(row + i) - mean) };
             }
         });
-        wrap_periodic(field, &layout);
+        wrap_periodic(field, &ghosts);
     }
 }

@@ -4,7 +4,7 @@
 //! ($\max|u^{n+1} - u^n| / \Delta t \le 10^{-5}\, U^2/L$) at CFL 0.5.
 
 use super::Outcome;
-use crate::fluid::{cfl_time_step, FluidProperties, FluidSolver, FluidState, SolverTolerances};
+use crate::fluid::{cfl_time_step, FluidProperties, FluidSolver, FluidState, SolverSettings};
 use crate::grid::{Boundary, Grid};
 use std::time::Instant;
 
@@ -69,9 +69,10 @@ pub fn cavity_deviation(n: usize, reynolds: f64, reference: &[(f64, f64)], t_max
         viscosity: 1.0 / reynolds,
         acceleration: [0.0; 3],
     };
-    let tolerances = SolverTolerances {
-        divergence: 1e-10,
-        viscous: 1e-10,
+    let tolerances = SolverSettings {
+        divergence_tolerance: 1e-10,
+        viscous_tolerance: 1e-10,
+        max_cycles: 50,
     };
     let mut solver = FluidSolver::new(grid.clone(), props, tolerances);
     let mut state = FluidState::at_rest(&grid);

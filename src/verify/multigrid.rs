@@ -98,7 +98,7 @@ pub fn projection_divergence() -> Outcome {
         }
     }
     let tolerance = 1e-10;
-    let mut projection = crate::fluid::Projection::new(&grid, tolerance);
+    let mut projection = crate::fluid::Projection::new(&grid, tolerance, 50);
     let before = crate::fluid::max_divergence(&grid, &velocity) * dt;
     let stats = projection.project(&grid, &mut velocity, dt, 1.0, 1.0);
     let after = crate::fluid::max_divergence(&grid, &velocity) * dt;

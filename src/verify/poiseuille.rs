@@ -4,7 +4,7 @@
 //! 16 cells across; the steady profile must be within 0.1 % of $u_\text{max}$ everywhere.
 
 use super::Outcome;
-use crate::fluid::{FluidProperties, FluidSolver, FluidState, SolverTolerances};
+use crate::fluid::{FluidProperties, FluidSolver, FluidState, SolverSettings};
 use crate::grid::{Boundary, Grid};
 use std::time::Instant;
 
@@ -24,9 +24,10 @@ pub fn poiseuille_error(cells_across: usize) -> (f64, u64) {
         viscosity: nu,
         acceleration: [force, 0.0, 0.0],
     };
-    let tolerances = SolverTolerances {
-        divergence: 1e-13,
-        viscous: 1e-13,
+    let tolerances = SolverSettings {
+        divergence_tolerance: 1e-13,
+        viscous_tolerance: 1e-13,
+        max_cycles: 50,
     };
     let mut solver = FluidSolver::new(grid.clone(), props, tolerances);
     let mut state = FluidState::at_rest(&grid);

@@ -8,7 +8,7 @@
 //! solutions with $\Delta t$ halved three times, which cancels the spatial error.
 
 use super::Outcome;
-use crate::fluid::{FluidProperties, FluidSolver, FluidState, SolverTolerances};
+use crate::fluid::{FluidProperties, FluidSolver, FluidState, SolverSettings};
 use crate::grid::{Boundary, Field, Grid};
 use std::f64::consts::PI;
 use std::time::Instant;
@@ -49,9 +49,10 @@ fn run(n: usize, steps: usize) -> [Field; 3] {
         viscosity: NU,
         acceleration: [0.0; 3],
     };
-    let tolerances = SolverTolerances {
-        divergence: 1e-13,
-        viscous: 1e-12,
+    let tolerances = SolverSettings {
+        divergence_tolerance: 1e-13,
+        viscous_tolerance: 1e-12,
+        max_cycles: 50,
     };
     let mut state = FluidState::at_rest(&grid);
     exact_velocity(&grid, 0.0, &mut state.velocity);

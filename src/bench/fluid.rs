@@ -1,0 +1,105 @@
+//! `settle bench fluid`: the whole fluid step (advection, viscous solve, projection) on a 3-D
+//! lid-driven cavity, $n^3$ cells, $Re = 100$, CFL 0.5, default solver tolerances.
+//!
+//! Reports ns per cell per step, pressure V-cycles per step, the mean multigrid convergence
+//! factor $\exp\big(\sum \ln(r_\text{final}/r_\text{initial}) / \sum \text{cycles}\big)$ over the
+//! timed pressure solves, and bytes of storage per cell.
+
+use crate::config::Case;
+use crate::fluid::{cfl_time_step, FluidSolver, FluidState};
+use crate::grid::Field;
+use serde::Serialize;
+use std::time::Instant;
+
+/// What one benchmark run measured.
+#[derive(Debug, Clone, Serialize)]
+pub struct FluidBench {
+    pub n: usize,
+    pub threads: usize,
+    pub steps: usize,
+    pub ns_per_cell_step: f64,
+    pub pressure_cycles_per_step: f64,
+    pub viscous_cycles_per_step: f64,
+    pub multigrid_factor: f64,
+    pub bytes_per_cell: f64,
+    pub divergence_tolerance: f64,
+    pub seconds: f64,
+}
+
+/// The benchmark case as a case file, so it is validated like any other.
+fn cavity_case(n: usize) -> String {
+    let h = 1.0 / n as f64;
+    format!(
+        r#"
+[domain]
+size = [1.0, 1.0, 1.0]
+cells = [{n}, {n}, {n}]
+[boundary]
+x_min = "wall"
+x_max = "wall"
+y_min = "wall"
+y_max = {{ type = "wall", velocity = [1.0, 0.0, 0.0] }}
+z_min = "wall"
+z_max = "wall"
+[fluid]
+density = 1.0
+viscosity = 0.01
+[time]
+steps = 1
+cfl = 0.5
+dt_max = {h}
+"#
+    )
+}
+
+/// Runs `warmup` untimed steps, then `steps` timed ones, on the current rayon pool.
+pub fn bench_fluid(n: usize, steps: usize, warmup: usize) -> Result<FluidBench, crate::config::CaseError> {
+    let case = Case::from_toml(&cavity_case(n), "bench cavity")?;
+    let grid = case.grid.clone();
+    let mut solver = FluidSolver::new(grid.clone(), case.fluid, case.solver);
+    let mut state = FluidState::at_rest(&grid);
+    let mut advance = |state: &mut FluidState| {
+        let dt = cfl_time_step(&grid, &state.velocity, 0.5, [0.0; 3], state.previous_dt, None)
+            .expect("the lid bounds the step");
+        solver.step(state, dt)
+    };
+    for _ in 0..warmup {
+        advance(&mut state);
+    }
+    let (mut pressure_cycles, mut viscous_cycles, mut log_reduction) = (0usize, 0usize, 0.0f64);
+    let start = Instant::now();
+    for _ in 0..steps {
+        let stats = advance(&mut state);
+        pressure_cycles += stats.pressure.cycles;
+        viscous_cycles += stats.viscous.iter().map(|s| s.cycles).sum::<usize>();
+        if stats.pressure.cycles > 0 && stats.pressure.initial_residual > 0.0 {
+            log_reduction += (stats.pressure.final_residual / stats.pressure.initial_residual).ln();
+        }
+    }
+    let seconds = start.elapsed().as_secs_f64();
+    let cells = grid.cell_count() as f64;
+    let state_bytes: usize = state
+        .velocity
+        .iter()
+        .chain(&state.previous_velocity)
+        .chain(&state.previous_advection)
+        .chain(std::iter::once(&state.pressure))
+        .map(Field::bytes)
+        .sum();
+    Ok(FluidBench {
+        n,
+        threads: rayon::current_num_threads(),
+        steps,
+        ns_per_cell_step: seconds * 1e9 / (cells * steps as f64),
+        pressure_cycles_per_step: pressure_cycles as f64 / steps as f64,
+        viscous_cycles_per_step: viscous_cycles as f64 / steps as f64,
+        multigrid_factor: if pressure_cycles > 0 {
+            (log_reduction / pressure_cycles as f64).exp()
+        } else {
+            0.0
+        },
+        bytes_per_cell: (state_bytes + solver.bytes()) as f64 / cells,
+        divergence_tolerance: case.solver.divergence_tolerance,
+        seconds,
+    })
+}

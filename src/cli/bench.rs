@@ -1,0 +1,63 @@
+//! `settle bench`: performance figures (never asserted in tests).
+
+use super::{with_threads, Failure};
+use crate::bench::{bench_fluid, FluidBench};
+use clap::{Args, Subcommand};
+
+#[derive(Debug, Subcommand)]
+pub enum BenchCommand {
+    /// Time the fluid step on a 3-D lid-driven cavity (Re 100, CFL 0.5).
+    #[command(after_help = "Examples:\n  settle bench fluid --n 64\n  settle bench fluid --n 128 --steps 10 --threads 2 --json\n\nWithout --threads it runs with 1 thread and with all cores.")]
+    Fluid(FluidArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct FluidArgs {
+    /// Cells per side (the grid is n³; n must suit the multigrid, e.g. 32, 48, 64, 96, 128).
+    #[arg(long, default_value_t = 64)]
+    pub n: usize,
+    /// Timed steps (after 5 untimed warm-up steps).
+    #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u32).range(1..))]
+    pub steps: u32,
+    /// Worker threads [default: 1 and all cores].
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
+    pub threads: Option<u16>,
+    /// Print the results as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn run(command: BenchCommand) -> Result<(), Failure> {
+    let BenchCommand::Fluid(args) = command;
+    let all = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let mut thread_counts = match args.threads {
+        Some(t) => vec![usize::from(t)],
+        None => vec![1, all],
+    };
+    thread_counts.dedup();
+    let mut results: Vec<FluidBench> = Vec::new();
+    for threads in thread_counts {
+        let result = with_threads(Some(threads), || bench_fluid(args.n, args.steps as usize, 5))?
+            .map_err(|e| Failure::bad_input(e.to_string()))?;
+        if !args.json {
+            println!(
+                "fluid {n}³ cavity, {t} thread(s): {ns:.1} ns/cell/step, {pc:.2} pressure V-cycles/step (factor {f:.3}), {vc:.2} viscous V-cycles/step, {b:.0} B/cell, max|div u|dt ≤ {tol:e}, {s:.2} s for {steps} steps",
+                n = result.n,
+                t = result.threads,
+                ns = result.ns_per_cell_step,
+                pc = result.pressure_cycles_per_step,
+                f = result.multigrid_factor,
+                vc = result.viscous_cycles_per_step,
+                b = result.bytes_per_cell,
+                tol = result.divergence_tolerance,
+                s = result.seconds,
+                steps = result.steps
+            );
+        }
+        results.push(result);
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&results).expect("results serialise"));
+    }
+    Ok(())
+}

@@ -1,0 +1,140 @@
+//! The validated case: SI units, every default filled in, ready to build a simulation.
+
+use super::raw::*;
+use crate::fluid::{FluidProperties, SolverSettings};
+use crate::grid::{Boundary, Grid};
+
+/// A validated simulation case.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Case {
+    /// Domain extent [m] as given; `grid.spacing` is derived from it.
+    pub size: [f64; 3],
+    pub grid: Grid,
+    /// Fluid density [kg/m³], viscosity [Pa s] and total body acceleration [m/s²].
+    pub fluid: FluidProperties,
+    /// Gravitational acceleration [m/s²] (part of `fluid.acceleration`).
+    pub gravity: [f64; 3],
+    /// Any other body force per unit mass on the fluid, e.g. a driving pressure gradient
+    /// $-\nabla p/\rho$ [m/s²] (part of `fluid.acceleration`).
+    pub body_force: [f64; 3],
+    pub time: TimeControl,
+    pub solver: SolverSettings,
+    pub output: OutputControl,
+    pub health: HealthControl,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StopControl {
+    /// Run until this simulated time [s].
+    EndTime(f64),
+    /// Run this many steps.
+    Steps(u64),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StepControl {
+    /// A fixed step [s].
+    Fixed(f64),
+    /// From the advective CFL number, optionally capped [s].
+    Cfl { cfl: f64, dt_max: Option<f64> },
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TimeControl {
+    pub stop: StopControl,
+    pub step: StepControl,
+    /// Stop early once $\max|u^{n+1} - u^n|/\Delta t$ falls below this [m/s²].
+    pub steady_tolerance: Option<f64>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OutputControl {
+    /// A time-series row every this many steps.
+    pub series_every: u64,
+    /// Simulated time between field snapshots [s]; 0 writes only the initial and final states.
+    pub fields_interval: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HealthControl {
+    /// Check the state every this many steps.
+    pub every: u64,
+    /// Largest admissible CFL number $\Delta t \sum_d \max|u_d|/h_d$.
+    pub max_cfl: f64,
+    /// Largest admissible $\max|\nabla\cdot u|\,\Delta t$.
+    pub max_divergence: f64,
+}
+
+fn boundary_value(boundary: &Boundary) -> toml::Value {
+    match boundary {
+        Boundary::Wall { velocity } if velocity.iter().any(|&v| v != 0.0) => {
+            let mut table = toml::Table::new();
+            table.insert("type".into(), toml::Value::String("wall".into()));
+            table.insert(
+                "velocity".into(),
+                toml::Value::Array(velocity.iter().map(|&v| toml::Value::Float(v)).collect()),
+            );
+            toml::Value::Table(table)
+        }
+        other => toml::Value::String(other.name().into()),
+    }
+}
+
+impl Case {
+    /// The raw form with every key present (for writing the resolved case).
+    pub(super) fn to_raw(&self) -> RawCase {
+        let g = &self.grid;
+                let face = |a: usize, s: usize| Some(boundary_value(&g.boundaries[a][s]));
+        let (end_time, steps) = match self.time.stop {
+            StopControl::EndTime(t) => (Some(t), None),
+            StopControl::Steps(n) => (None, Some(n as i64)),
+        };
+        let (dt, cfl, dt_max) = match self.time.step {
+            StepControl::Fixed(dt) => (Some(dt), None, None),
+            StepControl::Cfl { cfl, dt_max } => (None, Some(cfl), dt_max),
+        };
+        RawCase {
+            domain: Some(RawDomain {
+                size: Some(self.size),
+                cells: Some(g.cells.map(|n| n as i64)),
+                origin: Some(g.origin),
+            }),
+            boundary: Some(RawBoundaries {
+                x_min: face(0, 0),
+                x_max: face(0, 1),
+                y_min: face(1, 0),
+                y_max: face(1, 1),
+                z_min: face(2, 0),
+                z_max: face(2, 1),
+            }),
+            fluid: Some(RawFluid {
+                density: Some(self.fluid.density),
+                viscosity: Some(self.fluid.viscosity),
+                gravity: Some(self.gravity),
+                body_force: Some(self.body_force),
+            }),
+            time: Some(RawTime {
+                end_time,
+                steps,
+                dt,
+                cfl,
+                dt_max,
+                steady_tolerance: self.time.steady_tolerance,
+            }),
+            solver: Some(RawSolver {
+                divergence_tolerance: Some(self.solver.divergence_tolerance),
+                viscous_tolerance: Some(self.solver.viscous_tolerance),
+                max_cycles: Some(self.solver.max_cycles as i64),
+            }),
+            output: Some(RawOutput {
+                series_every: Some(self.output.series_every as i64),
+                fields_interval: Some(self.output.fields_interval),
+            }),
+            health: Some(RawHealth {
+                every: Some(self.health.every as i64),
+                max_cfl: Some(self.health.max_cfl),
+                max_divergence: Some(self.health.max_divergence),
+            }),
+        }
+    }
+}

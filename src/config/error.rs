@@ -1,0 +1,42 @@
+//! The one error type of case input: what is wrong, where, and what the rule is.
+
+use thiserror::Error;
+
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum CaseError {
+    #[error("{file}: cannot read: {reason}")]
+    Unreadable { file: String, reason: String },
+    #[error("{file}:{line}:{column}: TOML syntax error: {message}")]
+    Syntax {
+        file: String,
+        line: usize,
+        column: usize,
+        message: String,
+    },
+    #[error("{file}: unknown key `{key}` (allowed here: {allowed})")]
+    UnknownKey { file: String, key: String, allowed: String },
+    #[error("{file}: {key} is required ({hint})")]
+    Missing { file: String, key: String, hint: String },
+    #[error("{file}: {key} has the wrong type: {message}")]
+    Type { file: String, key: String, message: String },
+    #[error("{file}: {key} must {rule}, got {value}")]
+    Invalid {
+        file: String,
+        key: String,
+        rule: String,
+        value: String,
+    },
+}
+
+impl CaseError {
+    /// The offending key (dotted path), where there is one.
+    pub fn key(&self) -> Option<&str> {
+        match self {
+            CaseError::UnknownKey { key, .. }
+            | CaseError::Missing { key, .. }
+            | CaseError::Type { key, .. }
+            | CaseError::Invalid { key, .. } => Some(key),
+            _ => None,
+        }
+    }
+}

@@ -1,0 +1,152 @@
+//! The case file as written: serde structs mirroring the TOML, every key optional, unknown keys
+//! rejected. Units are SI throughout and stated in `docs/CASE.md`.
+
+use super::CaseError;
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RawCase {
+    pub domain: Option<RawDomain>,
+    pub boundary: Option<RawBoundaries>,
+    pub fluid: Option<RawFluid>,
+    pub time: Option<RawTime>,
+    pub solver: Option<RawSolver>,
+    pub output: Option<RawOutput>,
+    pub health: Option<RawHealth>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RawDomain {
+    pub size: Option<[f64; 3]>,
+    pub cells: Option<[i64; 3]>,
+    pub origin: Option<[f64; 3]>,
+}
+
+/// Each face is a string (`"periodic"`, `"wall"`, `"free-slip"`) or a table
+/// `{ type = "wall", velocity = [u, v, w] }`; checked in `validate`.
+#[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RawBoundaries {
+    pub x_min: Option<toml::Value>,
+    pub x_max: Option<toml::Value>,
+    pub y_min: Option<toml::Value>,
+    pub y_max: Option<toml::Value>,
+    pub z_min: Option<toml::Value>,
+    pub z_max: Option<toml::Value>,
+}
+
+impl RawBoundaries {
+    /// The six faces with their key names, in axis order.
+    pub fn faces(&self) -> [(&'static str, &Option<toml::Value>); 6] {
+        [
+            ("x_min", &self.x_min),
+            ("x_max", &self.x_max),
+            ("y_min", &self.y_min),
+            ("y_max", &self.y_max),
+            ("z_min", &self.z_min),
+            ("z_max", &self.z_max),
+        ]
+    }
+}
+
+#[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RawFluid {
+    pub density: Option<f64>,
+    pub viscosity: Option<f64>,
+    pub gravity: Option<[f64; 3]>,
+    pub body_force: Option<[f64; 3]>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RawTime {
+    pub end_time: Option<f64>,
+    pub steps: Option<i64>,
+    pub dt: Option<f64>,
+    pub cfl: Option<f64>,
+    pub dt_max: Option<f64>,
+    pub steady_tolerance: Option<f64>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RawSolver {
+    pub divergence_tolerance: Option<f64>,
+    pub viscous_tolerance: Option<f64>,
+    pub max_cycles: Option<i64>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RawOutput {
+    pub series_every: Option<i64>,
+    pub fields_interval: Option<f64>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RawHealth {
+    pub every: Option<i64>,
+    pub max_cfl: Option<f64>,
+    pub max_divergence: Option<f64>,
+}
+
+/// Parses TOML text into the raw schema, mapping every serde error to a one-line `CaseError`.
+pub fn parse(text: &str, file: &str) -> Result<RawCase, CaseError> {
+    let table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
+        let (line, column) = e
+            .span()
+            .map(|span| line_and_column(text, span.start))
+            .unwrap_or((0, 0));
+        CaseError::Syntax {
+            file: file.into(),
+            line,
+            column,
+            message: e.message().trim().to_string(),
+        }
+    })?;
+    serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
+        let path = e.path().to_string();
+        let message = e.inner().to_string();
+        map_serde_error(file, &path, &message)
+    })
+}
+
+fn map_serde_error(file: &str, path: &str, message: &str) -> CaseError {
+    let join = |name: &str| {
+        if path.is_empty() || path == "." {
+            name.to_string()
+        } else {
+            format!("{path}.{name}")
+        }
+    };
+    let quoted: Vec<&str> = message.split('`').skip(1).step_by(2).collect();
+    if message.starts_with("unknown field") && !quoted.is_empty() {
+        CaseError::UnknownKey {
+            file: file.into(),
+            key: join(quoted[0]),
+            allowed: quoted[1..].join(", "),
+        }
+    } else {
+        CaseError::Type {
+            file: file.into(),
+            key: if path.is_empty() { "(top level)".into() } else { path.into() },
+            message: message.lines().next().unwrap_or("").to_string(),
+        }
+    }
+}
+
+fn line_and_column(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let column = before.len() - before.rfind('\n').map_or(0, |p| p + 1) + 1;
+    (line, column)
+}
+
+/// Serialises a raw case (normally the fully resolved one).
+pub fn to_toml(raw: &RawCase) -> String {
+    toml::to_string(raw).expect("a raw case always serialises")
+}

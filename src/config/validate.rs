@@ -1,0 +1,340 @@
+//! Every rule a case must satisfy, checked before anything is allocated. Each failure is one
+//! `CaseError` naming the key, the rule and the value.
+
+use super::case::*;
+use super::cell_counts::multigrid_friendly;
+use super::raw::*;
+use super::CaseError;
+use crate::fluid::{FluidProperties, SolverSettings};
+use crate::grid::{Boundary, Grid, AXIS_NAMES};
+
+/// Default advective CFL number.
+pub const DEFAULT_CFL: f64 = 0.5;
+/// Default $\max|\nabla\cdot u|\,\Delta t$ after a projection.
+pub const DEFAULT_DIVERGENCE_TOLERANCE: f64 = 1e-9;
+/// Default relative residual of the viscous solve.
+pub const DEFAULT_VISCOUS_TOLERANCE: f64 = 1e-8;
+
+struct Checker<'a> {
+    file: &'a str,
+}
+
+impl Checker<'_> {
+    fn invalid(&self, key: &str, rule: &str, value: impl std::fmt::Display) -> CaseError {
+        CaseError::Invalid {
+            file: self.file.into(),
+            key: key.into(),
+            rule: rule.into(),
+            value: value.to_string(),
+        }
+    }
+
+    fn missing(&self, key: &str, hint: &str) -> CaseError {
+        CaseError::Missing {
+            file: self.file.into(),
+            key: key.into(),
+            hint: hint.into(),
+        }
+    }
+
+    fn positive(&self, key: &str, value: f64) -> Result<f64, CaseError> {
+        if value.is_finite() && value > 0.0 {
+            Ok(value)
+        } else {
+            Err(self.invalid(key, "be > 0", value))
+        }
+    }
+
+    fn finite3(&self, key: &str, value: [f64; 3]) -> Result<[f64; 3], CaseError> {
+        match value.iter().position(|v| !v.is_finite()) {
+            None => Ok(value),
+            Some(i) => Err(self.invalid(&format!("{key}[{i}]"), "be finite", value[i])),
+        }
+    }
+
+    fn count(&self, key: &str, value: i64, min: i64) -> Result<u64, CaseError> {
+        if value >= min {
+            Ok(value as u64)
+        } else {
+            Err(self.invalid(key, &format!("be ≥ {min}"), value))
+        }
+    }
+
+    fn below_one(&self, key: &str, value: f64) -> Result<f64, CaseError> {
+        if value.is_finite() && value > 0.0 && value < 1.0 {
+            Ok(value)
+        } else {
+            Err(self.invalid(key, "be in (0, 1)", value))
+        }
+    }
+}
+
+pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
+    let ck = Checker { file };
+    let domain = raw
+        .domain
+        .as_ref()
+        .ok_or_else(|| ck.missing("domain", "a [domain] table with size and cells"))?;
+    let size = domain
+        .size
+        .ok_or_else(|| ck.missing("domain.size", "the extent [Lx, Ly, Lz] in m"))?;
+    for (a, &l) in size.iter().enumerate() {
+        ck.positive(&format!("domain.size[{a}]"), l)?;
+    }
+    let origin = ck.finite3("domain.origin", domain.origin.unwrap_or([0.0; 3]))?;
+    let cells_raw = domain
+        .cells
+        .ok_or_else(|| ck.missing("domain.cells", "cell counts [nx, ny, nz]"))?;
+
+    let boundaries = boundaries(&ck, raw.boundary.as_ref())?;
+    let mut cells = [0usize; 3];
+    for a in 0..3 {
+        let key = format!("domain.cells[{a}]");
+        let periodic = boundaries[a][0] == Boundary::Periodic;
+        let n = cells_raw[a];
+        if n < 1 {
+            return Err(ck.invalid(&key, "be ≥ 1", n));
+        }
+        if !periodic && n < 2 {
+            return Err(ck.invalid(&key, "be ≥ 2 between walls", n));
+        }
+        multigrid_friendly(n as usize, periodic).map_err(|rule| ck.invalid(&key, &rule, n))?;
+        cells[a] = n as usize;
+    }
+    if cells.iter().all(|&n| n == 1) {
+        return Err(ck.invalid("domain.cells", "have more than one cell in total", "[1, 1, 1]"));
+    }
+    let spacing: [f64; 3] = std::array::from_fn(|a| size[a] / cells[a] as f64);
+    let active: Vec<f64> = (0..3).filter(|&a| cells[a] > 1).map(|a| spacing[a]).collect();
+    let (h_min, h_max) = active
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(lo, hi), &h| (lo.min(h), hi.max(h)));
+    if h_max > 2.0 * h_min {
+        return Err(ck.invalid(
+            "domain.size",
+            "give near-cubic cells (largest/smallest spacing ≤ 2 over axes with more than one cell)",
+            format!("spacings {spacing:?}"),
+        ));
+    }
+    let grid = Grid {
+        cells,
+        spacing,
+        origin,
+        boundaries,
+    };
+
+    let fluid = raw
+        .fluid
+        .as_ref()
+        .ok_or_else(|| ck.missing("fluid", "a [fluid] table with density and viscosity"))?;
+    let density = ck.positive(
+        "fluid.density",
+        fluid.density.ok_or_else(|| ck.missing("fluid.density", "kg/m³"))?,
+    )?;
+    let viscosity = ck.positive(
+        "fluid.viscosity",
+        fluid.viscosity.ok_or_else(|| ck.missing("fluid.viscosity", "dynamic viscosity in Pa s"))?,
+    )?;
+    let gravity = ck.finite3("fluid.gravity", fluid.gravity.unwrap_or([0.0; 3]))?;
+    let body_force = ck.finite3("fluid.body_force", fluid.body_force.unwrap_or([0.0; 3]))?;
+
+    let time = time_control(&ck, raw.time.as_ref())?;
+
+    let solver_raw = raw.solver.clone().unwrap_or_default();
+    let solver = SolverSettings {
+        divergence_tolerance: ck.below_one(
+            "solver.divergence_tolerance",
+            solver_raw.divergence_tolerance.unwrap_or(DEFAULT_DIVERGENCE_TOLERANCE),
+        )?,
+        viscous_tolerance: ck.below_one(
+            "solver.viscous_tolerance",
+            solver_raw.viscous_tolerance.unwrap_or(DEFAULT_VISCOUS_TOLERANCE),
+        )?,
+        max_cycles: ck.count("solver.max_cycles", solver_raw.max_cycles.unwrap_or(50), 1)? as usize,
+    };
+
+    let output_raw = raw.output.clone().unwrap_or_default();
+    let fields_interval = output_raw.fields_interval.unwrap_or(0.0);
+    if !(fields_interval.is_finite() && fields_interval >= 0.0) {
+        return Err(ck.invalid("output.fields_interval", "be ≥ 0 (s; 0 = initial and final only)", fields_interval));
+    }
+    let output = OutputControl {
+        series_every: ck.count("output.series_every", output_raw.series_every.unwrap_or(10), 1)?,
+        fields_interval,
+    };
+
+    let health_raw = raw.health.clone().unwrap_or_default();
+    let default_max_cfl = match time.step {
+        StepControl::Cfl { cfl, .. } => (2.0 * cfl).max(1.0),
+        StepControl::Fixed(_) => 1.0,
+    };
+    let max_cfl = ck.positive("health.max_cfl", health_raw.max_cfl.unwrap_or(default_max_cfl))?;
+    if let StepControl::Cfl { cfl, .. } = time.step {
+        if max_cfl <= cfl {
+            return Err(ck.invalid("health.max_cfl", &format!("exceed time.cfl = {cfl}"), max_cfl));
+        }
+    }
+    let max_divergence = ck.positive(
+        "health.max_divergence",
+        health_raw
+            .max_divergence
+            .unwrap_or((1e4 * solver.divergence_tolerance).min(1e-3)),
+    )?;
+    if max_divergence < 10.0 * solver.divergence_tolerance {
+        return Err(ck.invalid(
+            "health.max_divergence",
+            &format!("be ≥ 10 × solver.divergence_tolerance = {:e}", 10.0 * solver.divergence_tolerance),
+            max_divergence,
+        ));
+    }
+    let health = HealthControl {
+        every: ck.count("health.every", health_raw.every.unwrap_or(10), 1)?,
+        max_cfl,
+        max_divergence,
+    };
+
+    let acceleration = std::array::from_fn(|d| gravity[d] + body_force[d]);
+    Ok(Case {
+        size,
+        grid,
+        fluid: FluidProperties {
+            density,
+            viscosity,
+            acceleration,
+        },
+        gravity,
+        body_force,
+        time,
+        solver,
+        output,
+        health,
+    })
+}
+
+fn boundaries(ck: &Checker, raw: Option<&RawBoundaries>) -> Result<[[Boundary; 2]; 3], CaseError> {
+    let raw = raw.ok_or_else(|| {
+        ck.missing("boundary", "a [boundary] table with x_min … z_max, each periodic, wall or free-slip")
+    })?;
+    let faces = raw.faces();
+    let mut result = [[Boundary::Periodic; 2]; 3];
+    for (f, (name, value)) in faces.iter().enumerate() {
+        let key = format!("boundary.{name}");
+        let value = value
+            .as_ref()
+            .ok_or_else(|| ck.missing(&key, "\"periodic\", \"wall\", \"free-slip\" or { type = \"wall\", velocity = [u, v, w] }"))?;
+        result[f / 2][f % 2] = boundary(ck, &key, value, f / 2)?;
+    }
+    for (a, sides) in result.iter().enumerate() {
+        let periodic = [sides[0] == Boundary::Periodic, sides[1] == Boundary::Periodic];
+        if periodic[0] != periodic[1] {
+            let axis = AXIS_NAMES[a];
+            let (key, other) = if periodic[0] {
+                (format!("boundary.{axis}_max"), sides[1].name())
+            } else {
+                (format!("boundary.{axis}_min"), sides[0].name())
+            };
+            return Err(ck.invalid(
+                &key,
+                &format!("be periodic, since its opposite face boundary.{axis}_{} is (periodic faces come in pairs)", if periodic[0] { "min" } else { "max" }),
+                other,
+            ));
+        }
+    }
+    Ok(result)
+}
+
+fn boundary(ck: &Checker, key: &str, value: &toml::Value, axis: usize) -> Result<Boundary, CaseError> {
+    let kinds = "one of \"periodic\", \"wall\", \"free-slip\"";
+    let (kind, velocity) = match value {
+        toml::Value::String(s) => (s.as_str(), None),
+        toml::Value::Table(t) => {
+            if let Some(extra) = t.keys().find(|k| *k != "type" && *k != "velocity") {
+                return Err(CaseError::UnknownKey {
+                    file: ck.file.into(),
+                    key: format!("{key}.{extra}"),
+                    allowed: "type, velocity".into(),
+                });
+            }
+            let kind = match t.get("type") {
+                Some(toml::Value::String(s)) => s.as_str(),
+                Some(other) => return Err(ck.invalid(&format!("{key}.type"), &format!("be {kinds}"), other)),
+                None => return Err(ck.missing(&format!("{key}.type"), kinds)),
+            };
+            (kind, t.get("velocity"))
+        }
+        other => return Err(ck.invalid(key, &format!("be {kinds} or a table"), other)),
+    };
+    let parsed = match kind {
+        "periodic" => Boundary::Periodic,
+        "free-slip" => Boundary::FreeSlip,
+        "wall" => Boundary::Wall { velocity: [0.0; 3] },
+        other => return Err(ck.invalid(&format!("{key}.type"), &format!("be {kinds}"), format!("\"{other}\""))),
+    };
+    let Some(velocity) = velocity else {
+        return Ok(parsed);
+    };
+    let vkey = format!("{key}.velocity");
+    if !matches!(parsed, Boundary::Wall { .. }) {
+        return Err(ck.invalid(&vkey, "be given only for a wall", velocity));
+    }
+    let values: Vec<f64> = match velocity {
+        toml::Value::Array(items) => items
+            .iter()
+            .map(|v| match v {
+                toml::Value::Float(x) => Some(*x),
+                toml::Value::Integer(i) => Some(*i as f64),
+                _ => None,
+            })
+            .collect::<Option<Vec<f64>>>()
+            .filter(|v| v.len() == 3)
+            .ok_or_else(|| ck.invalid(&vkey, "be three numbers [u, v, w] in m/s", velocity))?,
+        other => return Err(ck.invalid(&vkey, "be three numbers [u, v, w] in m/s", other)),
+    };
+    let velocity = ck.finite3(&vkey, [values[0], values[1], values[2]])?;
+    if velocity[axis] != 0.0 {
+        return Err(ck.invalid(
+            &format!("{vkey}[{axis}]"),
+            "be 0 (a wall moves only within its own plane)",
+            velocity[axis],
+        ));
+    }
+    Ok(Boundary::Wall { velocity })
+}
+
+fn time_control(ck: &Checker, raw: Option<&RawTime>) -> Result<TimeControl, CaseError> {
+    let raw = raw.ok_or_else(|| ck.missing("time", "a [time] table with end_time or steps"))?;
+    let stop = match (raw.end_time, raw.steps) {
+        (Some(_), Some(_)) => {
+            return Err(ck.invalid("time.steps", "not be given together with time.end_time", raw.steps.unwrap()))
+        }
+        (Some(t), None) => StopControl::EndTime(ck.positive("time.end_time", t)?),
+        (None, Some(n)) => StopControl::Steps(ck.count("time.steps", n, 1)?),
+        (None, None) => return Err(ck.missing("time.end_time", "give time.end_time [s] or time.steps")),
+    };
+    let step = match (raw.dt, raw.cfl) {
+        (Some(_), Some(cfl)) => return Err(ck.invalid("time.cfl", "not be given together with a fixed time.dt", cfl)),
+        (Some(dt), None) => {
+            if let Some(dt_max) = raw.dt_max {
+                return Err(ck.invalid("time.dt_max", "be given only with time.cfl (a fixed time.dt is set)", dt_max));
+            }
+            StepControl::Fixed(ck.positive("time.dt", dt)?)
+        }
+        (None, cfl) => {
+            let cfl = cfl.unwrap_or(DEFAULT_CFL);
+            if !(cfl.is_finite() && cfl > 0.0 && cfl <= 1.0) {
+                return Err(ck.invalid("time.cfl", "be in (0, 1]", cfl));
+            }
+            let dt_max = raw.dt_max.map(|d| ck.positive("time.dt_max", d)).transpose()?;
+            StepControl::Cfl { cfl, dt_max }
+        }
+    };
+    let steady_tolerance = raw
+        .steady_tolerance
+        .map(|s| ck.positive("time.steady_tolerance", s))
+        .transpose()?;
+    Ok(TimeControl {
+        stop,
+        step,
+        steady_tolerance,
+    })
+}

@@ -1,0 +1,83 @@
+//! The run's time series: one CSV row every `output.series_every` steps, rewritten atomically
+//! (the whole file) each time it is flushed, so the file on disk is always complete.
+
+use super::write_atomic;
+use serde::Serialize;
+use std::path::PathBuf;
+
+/// One row of `timeseries.csv`. Units: SI; residuals in the solver's max-norm units.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SeriesRow {
+    pub step: u64,
+    /// Simulated time [s].
+    pub time: f64,
+    /// Time step [s].
+    pub dt: f64,
+    /// $\tfrac12\rho\int|u|^2\,dV$ [J].
+    pub kinetic_energy: f64,
+    /// $\max|\nabla\cdot u|$ [1/s].
+    pub max_divergence: f64,
+    /// $\max|\nabla\cdot u|\,\Delta t$ [-].
+    pub max_divergence_dt: f64,
+    /// $\Delta t \sum_d \max|u_d|/h_d$ [-].
+    pub cfl: f64,
+    /// V-cycles of the pressure solve.
+    pub pressure_cycles: usize,
+    /// Final max-norm residual of the pressure solve [Pa/m²].
+    pub pressure_residual: f64,
+    /// V-cycles of the three viscous solves together.
+    pub viscous_cycles: usize,
+    /// Largest final max-norm residual of the viscous solves [m/s²].
+    pub viscous_residual: f64,
+    /// Wall time since the run started [s].
+    pub wall_time: f64,
+}
+
+/// The rows so far and where they go.
+#[derive(Debug, Clone)]
+pub struct TimeSeries {
+    path: PathBuf,
+    rows: Vec<SeriesRow>,
+}
+
+impl TimeSeries {
+    pub fn new(path: PathBuf) -> Self {
+        TimeSeries { path, rows: Vec::new() }
+    }
+
+    pub fn push(&mut self, row: SeriesRow) {
+        self.rows.push(row);
+    }
+
+    pub fn rows(&self) -> &[SeriesRow] {
+        &self.rows
+    }
+
+    /// Writes every row to the CSV file atomically.
+    pub fn flush(&self) -> std::io::Result<()> {
+        let mut writer = csv::Writer::from_writer(Vec::new());
+        if self.rows.is_empty() {
+            writer.write_record(HEADER)?;
+        }
+        for row in &self.rows {
+            writer.serialize(row)?;
+        }
+        let bytes = writer.into_inner().map_err(|e| std::io::Error::other(e.to_string()))?;
+        write_atomic(&self.path, &bytes)
+    }
+}
+
+const HEADER: [&str; 12] = [
+    "step",
+    "time",
+    "dt",
+    "kinetic_energy",
+    "max_divergence",
+    "max_divergence_dt",
+    "cfl",
+    "pressure_cycles",
+    "pressure_residual",
+    "viscous_cycles",
+    "viscous_residual",
+    "wall_time",
+];

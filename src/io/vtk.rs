@@ -1,0 +1,91 @@
+//! VTK XML output that ParaView opens: rectilinear-grid snapshots (`.vtr`) with cell data, and
+//! the `.pvd` collection that orders them in time.
+//!
+//! Arrays are written as raw appended binary (little-endian `Float64`, each block preceded by
+//! its `UInt64` byte count), which is compact and read by every VTK XML reader.
+
+use super::write_atomic;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// A named cell-centred array, `components` values per cell, x fastest.
+pub struct CellArray<'a> {
+    pub name: &'a str,
+    pub components: usize,
+    pub values: &'a [f64],
+}
+
+/// Writes a `.vtr` file for a grid with vertex coordinates `coordinates` (n + 1 per axis).
+pub fn write_rectilinear(path: &Path, coordinates: [&[f64]; 3], arrays: &[CellArray]) -> std::io::Result<()> {
+    let n = coordinates.map(|c| c.len().saturating_sub(1));
+    let cells: usize = n.iter().product();
+    let extent = format!("0 {} 0 {} 0 {}", n[0], n[1], n[2]);
+    let mut xml = String::new();
+    let mut blocks: Vec<&[f64]> = Vec::new();
+    let mut offset = 0usize;
+    writeln!(xml, r#"<?xml version="1.0"?>"#).unwrap();
+    writeln!(
+        xml,
+        r#"<VTKFile type="RectilinearGrid" version="1.0" byte_order="LittleEndian" header_type="UInt64">"#
+    )
+    .unwrap();
+    writeln!(xml, r#"  <RectilinearGrid WholeExtent="{extent}">"#).unwrap();
+    writeln!(xml, r#"    <Piece Extent="{extent}">"#).unwrap();
+    writeln!(xml, r#"      <CellData>"#).unwrap();
+    for array in arrays {
+        if array.values.len() != cells * array.components {
+            return Err(std::io::Error::new(
+                std::io::ErrorKind::InvalidInput,
+                format!("array {} has {} values, expected {}", array.name, array.values.len(), cells * array.components),
+            ));
+        }
+        writeln!(
+            xml,
+            r#"        <DataArray type="Float64" Name="{}" NumberOfComponents="{}" format="appended" offset="{offset}"/>"#,
+            array.name, array.components
+        )
+        .unwrap();
+        offset += 8 + 8 * array.values.len();
+        blocks.push(array.values);
+    }
+    writeln!(xml, r#"      </CellData>"#).unwrap();
+    writeln!(xml, r#"      <Coordinates>"#).unwrap();
+    for (axis, c) in coordinates.iter().enumerate() {
+        writeln!(
+            xml,
+            r#"        <DataArray type="Float64" Name="{}" format="appended" offset="{offset}"/>"#,
+            ["x", "y", "z"][axis]
+        )
+        .unwrap();
+        offset += 8 + 8 * c.len();
+        blocks.push(c);
+    }
+    writeln!(xml, r#"      </Coordinates>"#).unwrap();
+    writeln!(xml, r#"    </Piece>"#).unwrap();
+    writeln!(xml, r#"  </RectilinearGrid>"#).unwrap();
+    write!(xml, r#"  <AppendedData encoding="raw">"#).unwrap();
+    let mut bytes = xml.into_bytes();
+    bytes.push(b'_');
+    for block in blocks {
+        bytes.extend_from_slice(&((8 * block.len()) as u64).to_le_bytes());
+        for v in block {
+            bytes.extend_from_slice(&v.to_le_bytes());
+        }
+    }
+    bytes.extend_from_slice(b"\n  </AppendedData>\n</VTKFile>\n");
+    write_atomic(path, &bytes)
+}
+
+/// Writes a `.pvd` collection of `(time, relative file path)` entries.
+pub fn write_pvd(path: &Path, entries: &[(f64, String)]) -> std::io::Result<()> {
+    let mut xml = String::new();
+    writeln!(xml, r#"<?xml version="1.0"?>"#).unwrap();
+    writeln!(xml, r#"<VTKFile type="Collection" version="1.0" byte_order="LittleEndian">"#).unwrap();
+    writeln!(xml, "  <Collection>").unwrap();
+    for (time, file) in entries {
+        writeln!(xml, r#"    <DataSet timestep="{time:e}" group="" part="0" file="{file}"/>"#).unwrap();
+    }
+    writeln!(xml, "  </Collection>").unwrap();
+    writeln!(xml, "</VTKFile>").unwrap();
+    write_atomic(path, xml.as_bytes())
+}

@@ -1,0 +1,49 @@
+//! The health check, run every `health.every` steps: a state is healthy when every velocity is
+//! finite, $\Delta t \sum_d \max|u_d|/h_d \le C_\text{max}$ and
+//! $\max|\nabla\cdot u|\,\Delta t \le \epsilon_\text{max}$. A failure names the first rule broken.
+
+use crate::fluid::{cfl_number, max_divergence};
+use crate::grid::{Field, Grid};
+
+/// The limits of a healthy state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HealthLimits {
+    pub max_cfl: f64,
+    pub max_divergence: f64,
+}
+
+/// Why a state is not healthy.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum HealthFailure {
+    #[error("the velocity is not finite (NaN or infinity)")]
+    NotFinite,
+    #[error("CFL number {cfl:.3} exceeds health.max_cfl = {limit}")]
+    Cfl { cfl: f64, limit: f64 },
+    #[error("max|div u| dt = {value:.3e} exceeds health.max_divergence = {limit:e}")]
+    Divergence { value: f64, limit: f64 },
+}
+
+/// Checks `velocity` after a step of `dt`.
+pub fn check_health(grid: &Grid, velocity: &[Field; 3], dt: f64, limits: &HealthLimits) -> Result<(), HealthFailure> {
+    let cfl = cfl_number(grid, velocity, dt);
+    if !cfl.is_finite() {
+        return Err(HealthFailure::NotFinite);
+    }
+    if cfl > limits.max_cfl {
+        return Err(HealthFailure::Cfl {
+            cfl,
+            limit: limits.max_cfl,
+        });
+    }
+    let divergence = max_divergence(grid, velocity) * dt;
+    if !divergence.is_finite() {
+        return Err(HealthFailure::NotFinite);
+    }
+    if divergence > limits.max_divergence {
+        return Err(HealthFailure::Divergence {
+            value: divergence,
+            limit: limits.max_divergence,
+        });
+    }
+    Ok(())
+}

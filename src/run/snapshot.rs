@@ -1,0 +1,88 @@
+//! Field snapshots: cell-centred velocity $\bar u_c = \tfrac12(u_c|_- + u_c|_+)$, pressure and
+//! divergence, as a VTK rectilinear grid, and the `.pvd` index of all snapshots.
+
+use crate::fluid::divergence_field;
+use crate::grid::{Field, Grid};
+use crate::io::{write_pvd, write_rectilinear, CellArray};
+use std::path::{Path, PathBuf};
+
+/// The snapshots of one run.
+#[derive(Debug, Clone)]
+pub struct Snapshots {
+    folder: PathBuf,
+    entries: Vec<(f64, String)>,
+}
+
+impl Snapshots {
+    pub fn new(folder: &Path) -> Self {
+        Snapshots {
+            folder: folder.to_path_buf(),
+            entries: Vec::new(),
+        }
+    }
+
+    /// Writes `fields/<name>.vtr` and, when `indexed`, adds it to `fields.pvd`.
+    pub fn write(
+        &mut self,
+        grid: &Grid,
+        velocity: &[Field; 3],
+        pressure: &Field,
+        time: f64,
+        name: &str,
+        indexed: bool,
+    ) -> std::io::Result<PathBuf> {
+        let relative = format!("fields/{name}.vtr");
+        let path = self.folder.join(&relative);
+        write_fields(&path, grid, velocity, pressure)?;
+        if indexed {
+            self.entries.push((time, relative));
+            write_pvd(&self.folder.join("fields.pvd"), &self.entries)?;
+        }
+        Ok(path)
+    }
+}
+
+/// Writes one `.vtr` file of the cell-centred fields.
+pub fn write_fields(path: &Path, grid: &Grid, velocity: &[Field; 3], pressure: &Field) -> std::io::Result<()> {
+    let [nx, ny, nz] = grid.cells;
+    let cells = nx * ny * nz;
+    let mut divergence = Field::zeros(grid.cells);
+    divergence_field(grid, velocity, &mut divergence);
+    let mut centred = Vec::with_capacity(3 * cells);
+    let mut p = Vec::with_capacity(cells);
+    let mut div = Vec::with_capacity(cells);
+    for k in 1..=nz {
+        for j in 1..=ny {
+            for i in 1..=nx {
+                let n = pressure.index(i, j, k);
+                for (c, field) in velocity.iter().enumerate() {
+                    centred.push(0.5 * (field.data[n - field.stride(c)] + field.data[n]));
+                }
+                p.push(pressure.data[n]);
+                div.push(divergence.data[n]);
+            }
+        }
+    }
+    let coordinates: [Vec<f64>; 3] = std::array::from_fn(|a| grid.vertex_coordinates(a));
+    write_rectilinear(
+        path,
+        [&coordinates[0], &coordinates[1], &coordinates[2]],
+        &[
+            CellArray {
+                name: "velocity",
+                components: 3,
+                values: &centred,
+            },
+            CellArray {
+                name: "pressure",
+                components: 1,
+                values: &p,
+            },
+            CellArray {
+                name: "divergence",
+                components: 1,
+                values: &div,
+            },
+        ],
+    )
+}

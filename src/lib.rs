@@ -1,14 +1,14 @@
 //! `settle`: fully-resolved simulations of spheres settling in Newtonian and yield-stress
 //! fluids, and the drag correlations fitted to them. See `README.md` and `docs/`.
 
-pub mod grid;
-pub mod parallel;
-pub mod run;
-pub mod solvers;
 pub mod bench;
 pub mod cli;
 pub mod config;
 pub mod fluid;
+pub mod grid;
 pub mod io;
 pub mod observe;
+pub mod parallel;
+pub mod run;
+pub mod solvers;
 pub mod verify;

@@ -32,7 +32,12 @@ where
 }
 
 /// Maps every row to a partial value with `body(j, k)` and returns the partials in row order.
-pub fn map_rows<T, F>(j_range: (usize, usize), k_range: (usize, usize), cells: usize, body: F) -> Vec<T>
+pub fn map_rows<T, F>(
+    j_range: (usize, usize),
+    k_range: (usize, usize),
+    cells: usize,
+    body: F,
+) -> Vec<T>
 where
     T: Send,
     F: Fn(usize, usize) -> T + Sync + Send,

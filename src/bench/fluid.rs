@@ -53,14 +53,25 @@ dt_max = {h}
 }
 
 /// Runs `warmup` untimed steps, then `steps` timed ones, on the current rayon pool.
-pub fn bench_fluid(n: usize, steps: usize, warmup: usize) -> Result<FluidBench, crate::config::CaseError> {
+pub fn bench_fluid(
+    n: usize,
+    steps: usize,
+    warmup: usize,
+) -> Result<FluidBench, crate::config::CaseError> {
     let case = Case::from_toml(&cavity_case(n), "bench cavity")?;
     let grid = case.grid.clone();
     let mut solver = FluidSolver::new(grid.clone(), case.fluid, case.solver);
     let mut state = FluidState::at_rest(&grid);
     let mut advance = |state: &mut FluidState| {
-        let dt = cfl_time_step(&grid, &state.velocity, 0.5, [0.0; 3], state.previous_dt, None)
-            .expect("the lid bounds the step");
+        let dt = cfl_time_step(
+            &grid,
+            &state.velocity,
+            0.5,
+            [0.0; 3],
+            state.previous_dt,
+            None,
+        )
+        .expect("the lid bounds the step");
         solver.step(state, dt)
     };
     for _ in 0..warmup {

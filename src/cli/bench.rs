@@ -7,7 +7,9 @@ use clap::{Args, Subcommand};
 #[derive(Debug, Subcommand)]
 pub enum BenchCommand {
     /// Time the fluid step on a 3-D lid-driven cavity (Re 100, CFL 0.5).
-    #[command(after_help = "Examples:\n  settle bench fluid --n 64\n  settle bench fluid --n 128 --steps 10 --threads 2 --json\n\nWithout --threads it runs with 1 thread and with all cores.")]
+    #[command(
+        after_help = "Examples:\n  settle bench fluid --n 64\n  settle bench fluid --n 128 --steps 10 --threads 2 --json\n\nWithout --threads it runs with 1 thread and with all cores."
+    )]
     Fluid(FluidArgs),
 }
 
@@ -37,8 +39,10 @@ pub fn run(command: BenchCommand) -> Result<(), Failure> {
     thread_counts.dedup();
     let mut results: Vec<FluidBench> = Vec::new();
     for threads in thread_counts {
-        let result = with_threads(Some(threads), || bench_fluid(args.n, args.steps as usize, 5))?
-            .map_err(|e| Failure::bad_input(e.to_string()))?;
+        let result = with_threads(Some(threads), || {
+            bench_fluid(args.n, args.steps as usize, 5)
+        })?
+        .map_err(|e| Failure::bad_input(e.to_string()))?;
         if !args.json {
             println!(
                 "fluid {n}³ cavity, {t} thread(s): {ns:.1} ns/cell/step, {pc:.2} pressure V-cycles/step (factor {f:.3}), {vc:.2} viscous V-cycles/step, {b:.0} B/cell, max|div u|dt ≤ {tol:e}, {s:.2} s for {steps} steps",
@@ -57,7 +61,10 @@ pub fn run(command: BenchCommand) -> Result<(), Failure> {
         results.push(result);
     }
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&results).expect("results serialise"));
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&results).expect("results serialise")
+        );
     }
     Ok(())
 }

@@ -66,7 +66,10 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
 }
 
 /// Runs `work` on a rayon pool of `threads` threads (the default pool when `None`).
-pub fn with_threads<T: Send>(threads: Option<usize>, work: impl FnOnce() -> T + Send) -> Result<T, Failure> {
+pub fn with_threads<T: Send>(
+    threads: Option<usize>,
+    work: impl FnOnce() -> T + Send,
+) -> Result<T, Failure> {
     match threads {
         None => Ok(work()),
         Some(n) => {

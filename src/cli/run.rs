@@ -8,7 +8,9 @@ use std::path::PathBuf;
 
 /// Run one simulation from a case file.
 #[derive(Debug, Args)]
-#[command(after_help = "Examples:\n  settle run sweeps/examples/cavity.toml\n  settle run case.toml --out runs/case1 --threads 2\n\nThe run folder gets case.toml (resolved, every default filled in), timeseries.csv,\nfields/*.vtr and fields.pvd (open it in ParaView).")]
+#[command(
+    after_help = "Examples:\n  settle run sweeps/examples/cavity.toml\n  settle run case.toml --out runs/case1 --threads 2\n\nThe run folder gets case.toml (resolved, every default filled in), timeseries.csv,\nfields/*.vtr and fields.pvd (open it in ParaView)."
+)]
 pub struct RunArgs {
     /// The case file (TOML); see docs/CASE.md.
     pub case: PathBuf,
@@ -23,7 +25,10 @@ pub struct RunArgs {
 pub fn run(args: RunArgs) -> Result<(), Failure> {
     let case = Case::load(&args.case).map_err(|e| Failure::bad_input(e.to_string()))?;
     let out = args.out.unwrap_or_else(|| {
-        let stem = args.case.file_stem().map(|s| s.to_string_lossy().into_owned());
+        let stem = args
+            .case
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned());
         PathBuf::from("runs").join(stem.unwrap_or_else(|| "case".into()))
     });
     eprintln!(
@@ -33,7 +38,9 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
         out.display()
     );
     let mut progress = |line: &str| eprintln!("{line}");
-    let result = with_threads(args.threads.map(usize::from), || run_case(&case, &out, &mut progress))?;
+    let result = with_threads(args.threads.map(usize::from), || {
+        run_case(&case, &out, &mut progress)
+    })?;
     match result {
         Ok(report) => {
             let why = match report.reason {

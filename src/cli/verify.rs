@@ -6,7 +6,9 @@ use clap::Args;
 
 /// Run validation cases and compare with published values.
 #[derive(Debug, Args)]
-#[command(after_help = "Examples:\n  settle verify --list\n  settle verify --quick\n  settle verify ghia_re100_centreline --json\n\nExit status 1 if any case fails.")]
+#[command(
+    after_help = "Examples:\n  settle verify --list\n  settle verify --quick\n  settle verify ghia_re100_centreline --json\n\nExit status 1 if any case fails."
+)]
 pub struct VerifyArgs {
     /// Cases to run [default: all, or the quick ones with --quick].
     pub names: Vec<String>,
@@ -28,11 +30,20 @@ pub fn run(args: VerifyArgs) -> Result<(), Failure> {
     let cases = registry();
     if args.list {
         for case in &cases {
-            println!("{:<28} {:<6} {}", case.name, if case.quick { "quick" } else { "long" }, case.summary);
+            println!(
+                "{:<28} {:<6} {}",
+                case.name,
+                if case.quick { "quick" } else { "long" },
+                case.summary
+            );
         }
         return Ok(());
     }
-    if let Some(unknown) = args.names.iter().find(|n| !cases.iter().any(|c| c.name == n.as_str())) {
+    if let Some(unknown) = args
+        .names
+        .iter()
+        .find(|n| !cases.iter().any(|c| c.name == n.as_str()))
+    {
         let names: Vec<&str> = cases.iter().map(|c| c.name).collect();
         return Err(Failure::bad_input(format!(
             "unknown verification case `{unknown}` (known: {})",
@@ -62,16 +73,30 @@ pub fn run(args: VerifyArgs) -> Result<(), Failure> {
             })
             .collect()
     })?;
-    let failed: Vec<&str> = outcomes.iter().filter(|o| !o.passed).map(|o| o.name.as_str()).collect();
+    let failed: Vec<&str> = outcomes
+        .iter()
+        .filter(|o| !o.passed)
+        .map(|o| o.name.as_str())
+        .collect();
     if json {
-        println!("{}", serde_json::to_string_pretty(&outcomes).expect("outcomes serialise"));
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&outcomes).expect("outcomes serialise")
+        );
     } else {
-        println!("{} passed, {} failed", outcomes.len() - failed.len(), failed.len());
+        println!(
+            "{} passed, {} failed",
+            outcomes.len() - failed.len(),
+            failed.len()
+        );
     }
     if failed.is_empty() {
         Ok(())
     } else {
-        Err(Failure::failed(format!("verification failed: {}", failed.join(", "))))
+        Err(Failure::failed(format!(
+            "verification failed: {}",
+            failed.join(", ")
+        )))
     }
 }
 

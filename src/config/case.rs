@@ -84,7 +84,7 @@ impl Case {
     /// The raw form with every key present (for writing the resolved case).
     pub(super) fn to_raw(&self) -> RawCase {
         let g = &self.grid;
-                let face = |a: usize, s: usize| Some(boundary_value(&g.boundaries[a][s]));
+        let face = |a: usize, s: usize| Some(boundary_value(&g.boundaries[a][s]));
         let (end_time, steps) = match self.time.stop {
             StopControl::EndTime(t) => (Some(t), None),
             StopControl::Steps(n) => (None, Some(n as i64)),

@@ -14,11 +14,23 @@ pub enum CaseError {
         message: String,
     },
     #[error("{file}: unknown key `{key}` (allowed here: {allowed})")]
-    UnknownKey { file: String, key: String, allowed: String },
+    UnknownKey {
+        file: String,
+        key: String,
+        allowed: String,
+    },
     #[error("{file}: {key} is required ({hint})")]
-    Missing { file: String, key: String, hint: String },
+    Missing {
+        file: String,
+        key: String,
+        hint: String,
+    },
     #[error("{file}: {key} has the wrong type: {message}")]
-    Type { file: String, key: String, message: String },
+    Type {
+        file: String,
+        key: String,
+        message: String,
+    },
     #[error("{file}: {key} must {rule}, got {value}")]
     Invalid {
         file: String,

@@ -105,7 +105,7 @@ pub fn parse(text: &str, file: &str) -> Result<RawCase, CaseError> {
             file: file.into(),
             line,
             column,
-            message: e.message().trim().to_string(),
+            message: e.message().trim().replace("\n", "; "),
         }
     })?;
     serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
@@ -133,7 +133,11 @@ fn map_serde_error(file: &str, path: &str, message: &str) -> CaseError {
     } else {
         CaseError::Type {
             file: file.into(),
-            key: if path.is_empty() { "(top level)".into() } else { path.into() },
+            key: if path.is_empty() {
+                "(top level)".into()
+            } else {
+                path.into()
+            },
             message: message.lines().next().unwrap_or("").to_string(),
         }
     }

@@ -102,13 +102,20 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
         cells[a] = n as usize;
     }
     if cells.iter().all(|&n| n == 1) {
-        return Err(ck.invalid("domain.cells", "have more than one cell in total", "[1, 1, 1]"));
+        return Err(ck.invalid(
+            "domain.cells",
+            "have more than one cell in total",
+            "[1, 1, 1]",
+        ));
     }
     let spacing: [f64; 3] = std::array::from_fn(|a| size[a] / cells[a] as f64);
-    let active: Vec<f64> = (0..3).filter(|&a| cells[a] > 1).map(|a| spacing[a]).collect();
-    let (h_min, h_max) = active
-        .iter()
-        .fold((f64::INFINITY, 0.0f64), |(lo, hi), &h| (lo.min(h), hi.max(h)));
+    let active: Vec<f64> = (0..3)
+        .filter(|&a| cells[a] > 1)
+        .map(|a| spacing[a])
+        .collect();
+    let (h_min, h_max) = active.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &h| {
+        (lo.min(h), hi.max(h))
+    });
     if h_max > 2.0 * h_min {
         return Err(ck.invalid(
             "domain.size",
@@ -129,11 +136,15 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
         .ok_or_else(|| ck.missing("fluid", "a [fluid] table with density and viscosity"))?;
     let density = ck.positive(
         "fluid.density",
-        fluid.density.ok_or_else(|| ck.missing("fluid.density", "kg/m³"))?,
+        fluid
+            .density
+            .ok_or_else(|| ck.missing("fluid.density", "kg/m³"))?,
     )?;
     let viscosity = ck.positive(
         "fluid.viscosity",
-        fluid.viscosity.ok_or_else(|| ck.missing("fluid.viscosity", "dynamic viscosity in Pa s"))?,
+        fluid
+            .viscosity
+            .ok_or_else(|| ck.missing("fluid.viscosity", "dynamic viscosity in Pa s"))?,
     )?;
     let gravity = ck.finite3("fluid.gravity", fluid.gravity.unwrap_or([0.0; 3]))?;
     let body_force = ck.finite3("fluid.body_force", fluid.body_force.unwrap_or([0.0; 3]))?;
@@ -144,11 +155,15 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
     let solver = SolverSettings {
         divergence_tolerance: ck.below_one(
             "solver.divergence_tolerance",
-            solver_raw.divergence_tolerance.unwrap_or(DEFAULT_DIVERGENCE_TOLERANCE),
+            solver_raw
+                .divergence_tolerance
+                .unwrap_or(DEFAULT_DIVERGENCE_TOLERANCE),
         )?,
         viscous_tolerance: ck.below_one(
             "solver.viscous_tolerance",
-            solver_raw.viscous_tolerance.unwrap_or(DEFAULT_VISCOUS_TOLERANCE),
+            solver_raw
+                .viscous_tolerance
+                .unwrap_or(DEFAULT_VISCOUS_TOLERANCE),
         )?,
         max_cycles: ck.count("solver.max_cycles", solver_raw.max_cycles.unwrap_or(50), 1)? as usize,
     };
@@ -156,10 +171,18 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
     let output_raw = raw.output.clone().unwrap_or_default();
     let fields_interval = output_raw.fields_interval.unwrap_or(0.0);
     if !(fields_interval.is_finite() && fields_interval >= 0.0) {
-        return Err(ck.invalid("output.fields_interval", "be ≥ 0 (s; 0 = initial and final only)", fields_interval));
+        return Err(ck.invalid(
+            "output.fields_interval",
+            "be ≥ 0 (s; 0 = initial and final only)",
+            fields_interval,
+        ));
     }
     let output = OutputControl {
-        series_every: ck.count("output.series_every", output_raw.series_every.unwrap_or(10), 1)?,
+        series_every: ck.count(
+            "output.series_every",
+            output_raw.series_every.unwrap_or(10),
+            1,
+        )?,
         fields_interval,
     };
 
@@ -168,10 +191,17 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
         StepControl::Cfl { cfl, .. } => (2.0 * cfl).max(1.0),
         StepControl::Fixed(_) => 1.0,
     };
-    let max_cfl = ck.positive("health.max_cfl", health_raw.max_cfl.unwrap_or(default_max_cfl))?;
+    let max_cfl = ck.positive(
+        "health.max_cfl",
+        health_raw.max_cfl.unwrap_or(default_max_cfl),
+    )?;
     if let StepControl::Cfl { cfl, .. } = time.step {
         if max_cfl <= cfl {
-            return Err(ck.invalid("health.max_cfl", &format!("exceed time.cfl = {cfl}"), max_cfl));
+            return Err(ck.invalid(
+                "health.max_cfl",
+                &format!("exceed time.cfl = {cfl}"),
+                max_cfl,
+            ));
         }
     }
     let max_divergence = ck.positive(
@@ -183,7 +213,10 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
     if max_divergence < 10.0 * solver.divergence_tolerance {
         return Err(ck.invalid(
             "health.max_divergence",
-            &format!("be ≥ 10 × solver.divergence_tolerance = {:e}", 10.0 * solver.divergence_tolerance),
+            &format!(
+                "be ≥ 10 × solver.divergence_tolerance = {:e}",
+                10.0 * solver.divergence_tolerance
+            ),
             max_divergence,
         ));
     }
@@ -213,7 +246,10 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
 
 fn boundaries(ck: &Checker, raw: Option<&RawBoundaries>) -> Result<[[Boundary; 2]; 3], CaseError> {
     let raw = raw.ok_or_else(|| {
-        ck.missing("boundary", "a [boundary] table with x_min … z_max, each periodic, wall or free-slip")
+        ck.missing(
+            "boundary",
+            "a [boundary] table with x_min … z_max, each periodic, wall or free-slip",
+        )
     })?;
     let faces = raw.faces();
     let mut result = [[Boundary::Periodic; 2]; 3];
@@ -225,7 +261,10 @@ fn boundaries(ck: &Checker, raw: Option<&RawBoundaries>) -> Result<[[Boundary; 2
         result[f / 2][f % 2] = boundary(ck, &key, value, f / 2)?;
     }
     for (a, sides) in result.iter().enumerate() {
-        let periodic = [sides[0] == Boundary::Periodic, sides[1] == Boundary::Periodic];
+        let periodic = [
+            sides[0] == Boundary::Periodic,
+            sides[1] == Boundary::Periodic,
+        ];
         if periodic[0] != periodic[1] {
             let axis = AXIS_NAMES[a];
             let (key, other) = if periodic[0] {
@@ -243,7 +282,12 @@ fn boundaries(ck: &Checker, raw: Option<&RawBoundaries>) -> Result<[[Boundary; 2
     Ok(result)
 }
 
-fn boundary(ck: &Checker, key: &str, value: &toml::Value, axis: usize) -> Result<Boundary, CaseError> {
+fn boundary(
+    ck: &Checker,
+    key: &str,
+    value: &toml::Value,
+    axis: usize,
+) -> Result<Boundary, CaseError> {
     let kinds = "one of \"periodic\", \"wall\", \"free-slip\"";
     let (kind, velocity) = match value {
         toml::Value::String(s) => (s.as_str(), None),
@@ -257,7 +301,9 @@ fn boundary(ck: &Checker, key: &str, value: &toml::Value, axis: usize) -> Result
             }
             let kind = match t.get("type") {
                 Some(toml::Value::String(s)) => s.as_str(),
-                Some(other) => return Err(ck.invalid(&format!("{key}.type"), &format!("be {kinds}"), other)),
+                Some(other) => {
+                    return Err(ck.invalid(&format!("{key}.type"), &format!("be {kinds}"), other))
+                }
                 None => return Err(ck.missing(&format!("{key}.type"), kinds)),
             };
             (kind, t.get("velocity"))
@@ -268,7 +314,13 @@ fn boundary(ck: &Checker, key: &str, value: &toml::Value, axis: usize) -> Result
         "periodic" => Boundary::Periodic,
         "free-slip" => Boundary::FreeSlip,
         "wall" => Boundary::Wall { velocity: [0.0; 3] },
-        other => return Err(ck.invalid(&format!("{key}.type"), &format!("be {kinds}"), format!("\"{other}\""))),
+        other => {
+            return Err(ck.invalid(
+                &format!("{key}.type"),
+                &format!("be {kinds}"),
+                format!("\"{other}\""),
+            ))
+        }
     };
     let Some(velocity) = velocity else {
         return Ok(parsed);
@@ -305,17 +357,33 @@ fn time_control(ck: &Checker, raw: Option<&RawTime>) -> Result<TimeControl, Case
     let raw = raw.ok_or_else(|| ck.missing("time", "a [time] table with end_time or steps"))?;
     let stop = match (raw.end_time, raw.steps) {
         (Some(_), Some(_)) => {
-            return Err(ck.invalid("time.steps", "not be given together with time.end_time", raw.steps.unwrap()))
+            return Err(ck.invalid(
+                "time.steps",
+                "not be given together with time.end_time",
+                raw.steps.unwrap(),
+            ))
         }
         (Some(t), None) => StopControl::EndTime(ck.positive("time.end_time", t)?),
         (None, Some(n)) => StopControl::Steps(ck.count("time.steps", n, 1)?),
-        (None, None) => return Err(ck.missing("time.end_time", "give time.end_time [s] or time.steps")),
+        (None, None) => {
+            return Err(ck.missing("time.end_time", "give time.end_time [s] or time.steps"))
+        }
     };
     let step = match (raw.dt, raw.cfl) {
-        (Some(_), Some(cfl)) => return Err(ck.invalid("time.cfl", "not be given together with a fixed time.dt", cfl)),
+        (Some(_), Some(cfl)) => {
+            return Err(ck.invalid(
+                "time.cfl",
+                "not be given together with a fixed time.dt",
+                cfl,
+            ))
+        }
         (Some(dt), None) => {
             if let Some(dt_max) = raw.dt_max {
-                return Err(ck.invalid("time.dt_max", "be given only with time.cfl (a fixed time.dt is set)", dt_max));
+                return Err(ck.invalid(
+                    "time.dt_max",
+                    "be given only with time.cfl (a fixed time.dt is set)",
+                    dt_max,
+                ));
             }
             StepControl::Fixed(ck.positive("time.dt", dt)?)
         }
@@ -324,7 +392,10 @@ fn time_control(ck: &Checker, raw: Option<&RawTime>) -> Result<TimeControl, Case
             if !(cfl.is_finite() && cfl > 0.0 && cfl <= 1.0) {
                 return Err(ck.invalid("time.cfl", "be in (0, 1]", cfl));
             }
-            let dt_max = raw.dt_max.map(|d| ck.positive("time.dt_max", d)).transpose()?;
+            let dt_max = raw
+                .dt_max
+                .map(|d| ck.positive("time.dt_max", d))
+                .transpose()?;
             StepControl::Cfl { cfl, dt_max }
         }
     };

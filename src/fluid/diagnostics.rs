@@ -13,17 +13,22 @@ pub fn divergence_field(grid: &Grid, velocity: &[Field; 3], out: &mut Field) {
     let inv_h = grid.spacing.map(|h| 1.0 / h);
     let strides = [out.stride(0), out.stride(1), out.stride(2)];
     let os = SharedMut::new(&mut out.data);
-    for_each_row(layout.rows_j(), layout.rows_k(), layout.unknowns(), |j, k| {
-        let row = velocity[0].index(0, j, k);
-        for i in lo..=hi {
-            let n = row + i;
-            let div: f64 = (0..3)
-                .map(|d| (velocity[d].data[n] - velocity[d].data[n - strides[d]]) * inv_h[d])
-                .sum();
-            // SAFETY: each row task writes only its own row.
-            unsafe { os.set(n, div) };
-        }
-    });
+    for_each_row(
+        layout.rows_j(),
+        layout.rows_k(),
+        layout.unknowns(),
+        |j, k| {
+            let row = velocity[0].index(0, j, k);
+            for i in lo..=hi {
+                let n = row + i;
+                let div: f64 = (0..3)
+                    .map(|d| (velocity[d].data[n] - velocity[d].data[n - strides[d]]) * inv_h[d])
+                    .sum();
+                // SAFETY: each row task writes only its own row.
+                unsafe { os.set(n, div) };
+            }
+        },
+    );
 }
 
 /// $\max |\nabla\cdot u|$ over the cells [1/s].
@@ -31,19 +36,30 @@ pub fn max_divergence(grid: &Grid, velocity: &[Field; 3]) -> f64 {
     let layout = grid.cell_layout();
     let (lo, hi) = layout.range[0];
     let inv_h = grid.spacing.map(|h| 1.0 / h);
-    let strides = [velocity[0].stride(0), velocity[0].stride(1), velocity[0].stride(2)];
-    max_rows(layout.rows_j(), layout.rows_k(), layout.unknowns(), |j, k| {
-        let row = velocity[0].index(0, j, k);
-        (lo..=hi)
-            .map(|i| {
-                let n = row + i;
-                (0..3)
-                    .map(|d| (velocity[d].data[n] - velocity[d].data[n - strides[d]]) * inv_h[d])
-                    .sum::<f64>()
-                    .abs()
-            })
-            .fold(0.0, f64::max)
-    })
+    let strides = [
+        velocity[0].stride(0),
+        velocity[0].stride(1),
+        velocity[0].stride(2),
+    ];
+    max_rows(
+        layout.rows_j(),
+        layout.rows_k(),
+        layout.unknowns(),
+        |j, k| {
+            let row = velocity[0].index(0, j, k);
+            (lo..=hi)
+                .map(|i| {
+                    let n = row + i;
+                    (0..3)
+                        .map(|d| {
+                            (velocity[d].data[n] - velocity[d].data[n - strides[d]]) * inv_h[d]
+                        })
+                        .sum::<f64>()
+                        .abs()
+                })
+                .fold(0.0, f64::max)
+        },
+    )
 }
 
 /// $\tfrac12 \rho \sum u^2 \Delta V$ over every component's unknown faces [J].
@@ -52,10 +68,15 @@ pub fn kinetic_energy(grid: &Grid, velocity: &[Field; 3], density: f64) -> f64 {
     for (c, field) in velocity.iter().enumerate() {
         let layout = grid.face_layout(c);
         let (lo, hi) = layout.range[0];
-        sum += sum_rows(layout.rows_j(), layout.rows_k(), layout.unknowns(), |j, k| {
-            let row = field.index(0, j, k);
-            field.data[row + lo..=row + hi].iter().map(|u| u * u).sum()
-        });
+        sum += sum_rows(
+            layout.rows_j(),
+            layout.rows_k(),
+            layout.unknowns(),
+            |j, k| {
+                let row = field.index(0, j, k);
+                field.data[row + lo..=row + hi].iter().map(|u| u * u).sum()
+            },
+        );
     }
     0.5 * density * sum * grid.cell_volume()
 }
@@ -66,15 +87,20 @@ pub fn max_speed_per_axis(grid: &Grid, velocity: &[Field; 3]) -> [f64; 3] {
         let layout = grid.face_layout(c);
         let (lo, hi) = layout.range[0];
         let field = &velocity[c];
-        let rows = crate::parallel::map_rows(layout.rows_j(), layout.rows_k(), layout.unknowns(), |j, k| {
-            let row = field.index(0, j, k);
-            let values = &field.data[row + lo..=row + hi];
-            if values.iter().any(|v| !v.is_finite()) {
-                f64::NAN
-            } else {
-                values.iter().fold(0.0f64, |m, v| m.max(v.abs()))
-            }
-        });
+        let rows = crate::parallel::map_rows(
+            layout.rows_j(),
+            layout.rows_k(),
+            layout.unknowns(),
+            |j, k| {
+                let row = field.index(0, j, k);
+                let values = &field.data[row + lo..=row + hi];
+                if values.iter().any(|v| !v.is_finite()) {
+                    f64::NAN
+                } else {
+                    values.iter().fold(0.0f64, |m, v| m.max(v.abs()))
+                }
+            },
+        );
         if rows.iter().any(|v| v.is_nan()) {
             f64::NAN
         } else {

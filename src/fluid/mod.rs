@@ -15,7 +15,9 @@ mod timestep;
 mod viscous;
 
 pub use advection::advection;
-pub use diagnostics::{divergence_field, kinetic_energy, max_divergence, max_speed_per_axis, cfl_number};
+pub use diagnostics::{
+    cfl_number, divergence_field, kinetic_energy, max_divergence, max_speed_per_axis,
+};
 pub use projection::Projection;
 pub use step::{Bdf2, FluidProperties, FluidSolver, FluidState, SolverSettings, StepStats};
 pub use timestep::cfl_time_step;

@@ -63,23 +63,41 @@ impl Projection {
 
     /// Bytes of storage (fields and multigrid workspace).
     pub fn bytes(&self) -> usize {
-        self.multigrid.bytes() + self.increment.bytes() + self.predicted_divergence.bytes() + self.rhs.bytes()
+        self.multigrid.bytes()
+            + self.increment.bytes()
+            + self.predicted_divergence.bytes()
+            + self.rhs.bytes()
     }
 
     /// Projects `velocity` onto divergence-free fields; `alpha0` is the BDF coefficient of
     /// $u^{n+1}$ and `density` $\rho$. The solve starts from the previous increment, which
     /// changes little from step to step.
-    pub fn project(&mut self, grid: &Grid, velocity: &mut [Field; 3], dt: f64, alpha0: f64, density: f64) -> SolveStats {
+    pub fn project(
+        &mut self,
+        grid: &Grid,
+        velocity: &mut [Field; 3],
+        dt: f64,
+        alpha0: f64,
+        density: f64,
+    ) -> SolveStats {
         divergence_field(grid, velocity, &mut self.predicted_divergence);
         // -∇²φ = -(α0 ρ / Δt) ∇·u*
         let scale = -alpha0 * density / dt;
-        for (r, d) in self.rhs.data.iter_mut().zip(&self.predicted_divergence.data) {
+        for (r, d) in self
+            .rhs
+            .data
+            .iter_mut()
+            .zip(&self.predicted_divergence.data)
+        {
             *r = scale * d;
         }
         let residual_tolerance = self.tolerance * alpha0 * density / (dt * dt);
-        let stats = self
-            .multigrid
-            .solve(&self.operator, &mut self.increment, &mut self.rhs, residual_tolerance);
+        let stats = self.multigrid.solve(
+            &self.operator,
+            &mut self.increment,
+            &mut self.rhs,
+            residual_tolerance,
+        );
         wrap_periodic(&mut self.increment, self.operator.layout());
         subtract_gradient(grid, &self.increment, dt / (alpha0 * density), velocity);
         stats
@@ -94,13 +112,18 @@ pub fn subtract_gradient(grid: &Grid, phi: &Field, scale: f64, velocity: &mut [F
         let stride = phi.stride(c);
         let factor = scale / grid.spacing[c];
         let fs = SharedMut::new(&mut field.data);
-        for_each_row(layout.rows_j(), layout.rows_k(), layout.unknowns(), |j, k| {
-            let row = phi.index(0, j, k);
-            for i in lo..=hi {
-                let n = row + i;
-                // SAFETY: each row task writes only its own row.
-                unsafe { fs.set(n, fs.get(n) - factor * (phi.data[n + stride] - phi.data[n])) };
-            }
-        });
+        for_each_row(
+            layout.rows_j(),
+            layout.rows_k(),
+            layout.unknowns(),
+            |j, k| {
+                let row = phi.index(0, j, k);
+                for i in lo..=hi {
+                    let n = row + i;
+                    // SAFETY: each row task writes only its own row.
+                    unsafe { fs.set(n, fs.get(n) - factor * (phi.data[n + stride] - phi.data[n])) };
+                }
+            },
+        );
     }
 }

@@ -135,7 +135,12 @@ impl FluidSolver {
 
     /// Bytes of solver storage (work arrays and multigrid workspaces), without the state.
     pub fn bytes(&self) -> usize {
-        let fields: usize = self.advection.iter().chain(&self.rhs).map(Field::bytes).sum();
+        let fields: usize = self
+            .advection
+            .iter()
+            .chain(&self.rhs)
+            .map(Field::bytes)
+            .sum();
         fields + self.viscous.bytes() + self.projection.bytes()
     }
 
@@ -148,7 +153,15 @@ impl FluidSolver {
         fill_velocity_ghosts(grid, &mut state.velocity);
         advection(grid, &state.velocity, &mut self.advection);
         wrap_periodic(&mut state.pressure, &grid.cell_layout());
-        assemble_rhs(grid, &props, state, &self.advection, &coefficients, dt, &mut self.rhs);
+        assemble_rhs(
+            grid,
+            &props,
+            state,
+            &self.advection,
+            &coefficients,
+            dt,
+            &mut self.rhs,
+        );
 
         // u^{n-1} <- u^n; the initial guess for u* is the extrapolation β0 u^n + β1 u^{n-1}.
         std::mem::swap(&mut state.previous_velocity, &mut state.velocity);
@@ -158,13 +171,20 @@ impl FluidSolver {
                 *g = b0 * u + b1 * *g;
             }
         }
-        let viscous = self
-            .viscous
-            .solve(grid, &mut state.velocity, &mut self.rhs, coefficients.alpha[0] / dt);
+        let viscous = self.viscous.solve(
+            grid,
+            &mut state.velocity,
+            &mut self.rhs,
+            coefficients.alpha[0] / dt,
+        );
 
-        let pressure = self
-            .projection
-            .project(grid, &mut state.velocity, dt, coefficients.alpha[0], props.density);
+        let pressure = self.projection.project(
+            grid,
+            &mut state.velocity,
+            dt,
+            coefficients.alpha[0],
+            props.density,
+        );
         let mu = props.viscosity;
         for ((p, phi), div) in state
             .pressure
@@ -213,16 +233,22 @@ fn assemble_rhs(
         let (u, u_old) = (&state.velocity[c].data, &state.previous_velocity[c].data);
         let (n_now, n_old) = (&advection[c].data, &state.previous_advection[c].data);
         let os = SharedMut::new(&mut out.data);
-        for_each_row(layout.rows_j(), layout.rows_k(), layout.unknowns(), |j, k| {
-            let row = pressure.index(0, j, k);
-            for i in lo..=hi {
-                let n = row + i;
-                let value = -(a1 * u[n] + a2 * u_old[n]) / dt - (b0 * n_now[n] + b1 * n_old[n])
-                    - grad_scale * (pressure.data[n + stride] - pressure.data[n])
-                    + accel;
-                // SAFETY: each row task writes only its own row.
-                unsafe { os.set(n, value) };
-            }
-        });
+        for_each_row(
+            layout.rows_j(),
+            layout.rows_k(),
+            layout.unknowns(),
+            |j, k| {
+                let row = pressure.index(0, j, k);
+                for i in lo..=hi {
+                    let n = row + i;
+                    let value = -(a1 * u[n] + a2 * u_old[n]) / dt
+                        - (b0 * n_now[n] + b1 * n_old[n])
+                        - grad_scale * (pressure.data[n + stride] - pressure.data[n])
+                        + accel;
+                    // SAFETY: each row task writes only its own row.
+                    unsafe { os.set(n, value) };
+                }
+            },
+        );
     }
 }

@@ -8,7 +8,9 @@
 //! wall-normal component is held at zero on the wall. The time step never depends on $\nu$.
 
 use crate::grid::{Boundary, Centring, Field, Grid};
-use crate::solvers::{AxisBc, Multigrid, MultigridSettings, SolveStats, StencilOperator, WALL_SOURCE_FACTOR};
+use crate::solvers::{
+    AxisBc, Multigrid, MultigridSettings, SolveStats, StencilOperator, WALL_SOURCE_FACTOR,
+};
 
 /// The three component operators and their workspaces.
 #[derive(Debug, Clone)]
@@ -25,22 +27,26 @@ impl Viscous {
         let operators: [StencilOperator; 3] = std::array::from_fn(|c| {
             let layout = grid.face_layout(c);
             let bc = std::array::from_fn(|a| {
-                std::array::from_fn(|side| match (grid.boundaries[a][side], layout.centring[a]) {
-                    (Boundary::Periodic, _) => AxisBc::Periodic,
-                    (_, Centring::Node) => AxisBc::Dirichlet,
-                    (Boundary::Wall { .. }, Centring::Cell) => AxisBc::Dirichlet,
-                    (Boundary::FreeSlip, Centring::Cell) => AxisBc::Neumann,
-                })
+                std::array::from_fn(
+                    |side| match (grid.boundaries[a][side], layout.centring[a]) {
+                        (Boundary::Periodic, _) => AxisBc::Periodic,
+                        (_, Centring::Node) => AxisBc::Dirichlet,
+                        (Boundary::Wall { .. }, Centring::Cell) => AxisBc::Dirichlet,
+                        (Boundary::FreeSlip, Centring::Cell) => AxisBc::Neumann,
+                    },
+                )
             });
             StencilOperator::new(layout, grid.spacing, bc, 1.0, nu)
         });
-        let multigrid = std::array::from_fn(|c| Multigrid::new(
+        let multigrid = std::array::from_fn(|c| {
+            Multigrid::new(
                 &operators[c],
                 MultigridSettings {
                     max_cycles,
                     ..MultigridSettings::default()
                 },
-            ));
+            )
+        });
         Viscous {
             operators,
             multigrid,
@@ -55,7 +61,13 @@ impl Viscous {
 
     /// Solves for each component, from the initial guess in `velocity`, with $\sigma =
     /// \alpha_0/\Delta t$; `rhs` receives the wall sources.
-    pub fn solve(&mut self, grid: &Grid, velocity: &mut [Field; 3], rhs: &mut [Field; 3], sigma: f64) -> [SolveStats; 3] {
+    pub fn solve(
+        &mut self,
+        grid: &Grid,
+        velocity: &mut [Field; 3],
+        rhs: &mut [Field; 3],
+        sigma: f64,
+    ) -> [SolveStats; 3] {
         std::array::from_fn(|c| {
             let operator = &mut self.operators[c];
             operator.sigma = sigma;
@@ -75,7 +87,8 @@ fn add_wall_sources(grid: &Grid, c: usize, kappa: f64, rhs: &mut Field) {
             let Boundary::Wall { velocity } = grid.boundaries[a][side] else {
                 continue;
             };
-            let source = kappa * WALL_SOURCE_FACTOR * velocity[c] / (grid.spacing[a] * grid.spacing[a]);
+            let source =
+                kappa * WALL_SOURCE_FACTOR * velocity[c] / (grid.spacing[a] * grid.spacing[a]);
             if source == 0.0 {
                 continue;
             }

@@ -49,9 +49,18 @@ impl Layout {
     }
 
     pub fn face_centred(grid: &Grid, component: usize) -> Self {
-        let centring =
-            std::array::from_fn(|a| if a == component { Centring::Node } else { Centring::Cell });
-        Layout::new(grid.cells, centring, std::array::from_fn(|a| grid.is_periodic(a)))
+        let centring = std::array::from_fn(|a| {
+            if a == component {
+                Centring::Node
+            } else {
+                Centring::Cell
+            }
+        });
+        Layout::new(
+            grid.cells,
+            centring,
+            std::array::from_fn(|a| grid.is_periodic(a)),
+        )
     }
 
     /// Number of unknowns.

@@ -42,7 +42,10 @@ pub struct TimeSeries {
 
 impl TimeSeries {
     pub fn new(path: PathBuf) -> Self {
-        TimeSeries { path, rows: Vec::new() }
+        TimeSeries {
+            path,
+            rows: Vec::new(),
+        }
     }
 
     pub fn push(&mut self, row: SeriesRow) {
@@ -62,7 +65,9 @@ impl TimeSeries {
         for row in &self.rows {
             writer.serialize(row)?;
         }
-        let bytes = writer.into_inner().map_err(|e| std::io::Error::other(e.to_string()))?;
+        let bytes = writer
+            .into_inner()
+            .map_err(|e| std::io::Error::other(e.to_string()))?;
         write_atomic(&self.path, &bytes)
     }
 }

@@ -16,7 +16,11 @@ pub struct CellArray<'a> {
 }
 
 /// Writes a `.vtr` file for a grid with vertex coordinates `coordinates` (n + 1 per axis).
-pub fn write_rectilinear(path: &Path, coordinates: [&[f64]; 3], arrays: &[CellArray]) -> std::io::Result<()> {
+pub fn write_rectilinear(
+    path: &Path,
+    coordinates: [&[f64]; 3],
+    arrays: &[CellArray],
+) -> std::io::Result<()> {
     let n = coordinates.map(|c| c.len().saturating_sub(1));
     let cells: usize = n.iter().product();
     let extent = format!("0 {} 0 {} 0 {}", n[0], n[1], n[2]);
@@ -36,7 +40,12 @@ pub fn write_rectilinear(path: &Path, coordinates: [&[f64]; 3], arrays: &[CellAr
         if array.values.len() != cells * array.components {
             return Err(std::io::Error::new(
                 std::io::ErrorKind::InvalidInput,
-                format!("array {} has {} values, expected {}", array.name, array.values.len(), cells * array.components),
+                format!(
+                    "array {} has {} values, expected {}",
+                    array.name,
+                    array.values.len(),
+                    cells * array.components
+                ),
             ));
         }
         writeln!(
@@ -80,10 +89,18 @@ pub fn write_rectilinear(path: &Path, coordinates: [&[f64]; 3], arrays: &[CellAr
 pub fn write_pvd(path: &Path, entries: &[(f64, String)]) -> std::io::Result<()> {
     let mut xml = String::new();
     writeln!(xml, r#"<?xml version="1.0"?>"#).unwrap();
-    writeln!(xml, r#"<VTKFile type="Collection" version="1.0" byte_order="LittleEndian">"#).unwrap();
+    writeln!(
+        xml,
+        r#"<VTKFile type="Collection" version="1.0" byte_order="LittleEndian">"#
+    )
+    .unwrap();
     writeln!(xml, "  <Collection>").unwrap();
     for (time, file) in entries {
-        writeln!(xml, r#"    <DataSet timestep="{time:e}" group="" part="0" file="{file}"/>"#).unwrap();
+        writeln!(
+            xml,
+            r#"    <DataSet timestep="{time:e}" group="" part="0" file="{file}"/>"#
+        )
+        .unwrap();
     }
     writeln!(xml, "  </Collection>").unwrap();
     writeln!(xml, "</VTKFile>").unwrap();

@@ -24,7 +24,12 @@ pub enum HealthFailure {
 }
 
 /// Checks `velocity` after a step of `dt`.
-pub fn check_health(grid: &Grid, velocity: &[Field; 3], dt: f64, limits: &HealthLimits) -> Result<(), HealthFailure> {
+pub fn check_health(
+    grid: &Grid,
+    velocity: &[Field; 3],
+    dt: f64,
+    limits: &HealthLimits,
+) -> Result<(), HealthFailure> {
     let cfl = cfl_number(grid, velocity, dt);
     if !cfl.is_finite() {
         return Err(HealthFailure::NotFinite);

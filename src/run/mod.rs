@@ -77,7 +77,11 @@ struct LastGood {
 }
 
 /// Runs `case` with its outputs in `out`. `progress` receives a line now and then.
-pub fn run_case(case: &Case, out: &Path, progress: &mut dyn FnMut(&str)) -> Result<RunReport, RunError> {
+pub fn run_case(
+    case: &Case,
+    out: &Path,
+    progress: &mut dyn FnMut(&str),
+) -> Result<RunReport, RunError> {
     let started = Instant::now();
     std::fs::create_dir_all(out).map_err(io_error(out))?;
     let case_path = out.join("case.toml");
@@ -91,7 +95,14 @@ pub fn run_case(case: &Case, out: &Path, progress: &mut dyn FnMut(&str)) -> Resu
     let fields_dir = out.join("fields");
     let snapshot_name = |step: u64| format!("step_{step:08}");
     snapshots
-        .write(&grid, &state.velocity, &state.pressure, 0.0, &snapshot_name(0), true)
+        .write(
+            &grid,
+            &state.velocity,
+            &state.pressure,
+            0.0,
+            &snapshot_name(0),
+            true,
+        )
         .map_err(io_error(&fields_dir))?;
     let limits = HealthLimits {
         max_cfl: case.health.max_cfl,
@@ -104,7 +115,11 @@ pub fn run_case(case: &Case, out: &Path, progress: &mut dyn FnMut(&str)) -> Resu
         step: 0,
     };
     let interval = case.output.fields_interval;
-    let mut next_snapshot = if interval > 0.0 { interval } else { f64::INFINITY };
+    let mut next_snapshot = if interval > 0.0 {
+        interval
+    } else {
+        f64::INFINITY
+    };
     let mut warned_unconverged = false;
 
     let reason = loop {
@@ -131,7 +146,8 @@ pub fn run_case(case: &Case, out: &Path, progress: &mut dyn FnMut(&str)) -> Resu
             dt = dt.min(t_end - state.time);
         }
         let stats = solver.step(&mut state, dt);
-        if !warned_unconverged && !(stats.pressure.converged && stats.viscous.iter().all(|s| s.converged)) {
+        let converged = stats.pressure.converged && stats.viscous.iter().all(|s| s.converged);
+        if !warned_unconverged && !converged {
             warned_unconverged = true;
             progress(&format!(
                 "warning: a solve did not converge in {} V-cycles at step {} (pressure residual {:.3e}); see timeseries.csv",
@@ -149,9 +165,12 @@ pub fn run_case(case: &Case, out: &Path, progress: &mut dyn FnMut(&str)) -> Resu
         if health_due {
             if let Err(failure) = check_health(&grid, &state.velocity, dt, &limits) {
                 let saved = fields_dir.join("last_good.vtr");
-                write_fields(&saved, &grid, &last_good.velocity, &last_good.pressure).map_err(io_error(&saved))?;
+                write_fields(&saved, &grid, &last_good.velocity, &last_good.pressure)
+                    .map_err(io_error(&saved))?;
                 series.push(row(&solver, &state, &stats, started));
-                series.flush().map_err(io_error(&out.join("timeseries.csv")))?;
+                series
+                    .flush()
+                    .map_err(io_error(&out.join("timeseries.csv")))?;
                 return Err(RunError::Diverged {
                     step: state.step,
                     time: state.time,
@@ -168,14 +187,25 @@ pub fn run_case(case: &Case, out: &Path, progress: &mut dyn FnMut(&str)) -> Resu
         if series_due || steady {
             series.push(row(&solver, &state, &stats, started));
             if series.rows().len() % 200 == 0 {
-                series.flush().map_err(io_error(&out.join("timeseries.csv")))?;
+                series
+                    .flush()
+                    .map_err(io_error(&out.join("timeseries.csv")))?;
             }
         }
         if state.time >= next_snapshot * (1.0 - 1e-12) {
             snapshots
-                .write(&grid, &state.velocity, &state.pressure, state.time, &snapshot_name(state.step), true)
+                .write(
+                    &grid,
+                    &state.velocity,
+                    &state.pressure,
+                    state.time,
+                    &snapshot_name(state.step),
+                    true,
+                )
                 .map_err(io_error(&fields_dir))?;
-            series.flush().map_err(io_error(&out.join("timeseries.csv")))?;
+            series
+                .flush()
+                .map_err(io_error(&out.join("timeseries.csv")))?;
             while next_snapshot <= state.time * (1.0 + 1e-12) {
                 next_snapshot += interval;
             }
@@ -200,7 +230,9 @@ pub fn run_case(case: &Case, out: &Path, progress: &mut dyn FnMut(&str)) -> Resu
         true,
     );
     last_snapshot.map_err(io_error(&fields_dir))?;
-    series.flush().map_err(io_error(&out.join("timeseries.csv")))?;
+    series
+        .flush()
+        .map_err(io_error(&out.join("timeseries.csv")))?;
     Ok(RunReport {
         steps: state.step,
         time: state.time,
@@ -240,7 +272,11 @@ fn row(solver: &FluidSolver, state: &FluidState, stats: &StepStats, started: Ins
         pressure_cycles: stats.pressure.cycles,
         pressure_residual: stats.pressure.final_residual,
         viscous_cycles: stats.viscous.iter().map(|s| s.cycles).sum(),
-        viscous_residual: stats.viscous.iter().map(|s| s.final_residual).fold(0.0, f64::max),
+        viscous_residual: stats
+            .viscous
+            .iter()
+            .map(|s| s.final_residual)
+            .fold(0.0, f64::max),
         wall_time: started.elapsed().as_secs_f64(),
     }
 }

@@ -43,7 +43,12 @@ impl Snapshots {
 }
 
 /// Writes one `.vtr` file of the cell-centred fields.
-pub fn write_fields(path: &Path, grid: &Grid, velocity: &[Field; 3], pressure: &Field) -> std::io::Result<()> {
+pub fn write_fields(
+    path: &Path,
+    grid: &Grid,
+    velocity: &[Field; 3],
+    pressure: &Field,
+) -> std::io::Result<()> {
     let [nx, ny, nz] = grid.cells;
     let cells = nx * ny * nz;
     let mut divergence = Field::zeros(grid.cells);

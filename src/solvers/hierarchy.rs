@@ -47,7 +47,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn cube_halves_every_axis_down_to_64_cells() {
+    fn cube_halves_every_axis_down_to_two_cells_per_side() {
         let levels = coarsening_sequence([64; 3], [1.0; 3], [false; 3]);
         let counts: Vec<_> = levels.iter().map(|l| l.0).collect();
         assert_eq!(counts.last(), Some(&[2, 2, 2]));

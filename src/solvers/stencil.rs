@@ -113,7 +113,13 @@ pub struct StencilOperator {
 
 impl StencilOperator {
     /// Builds the operator and its hierarchy for fields of `layout` with cell sizes `spacing`.
-    pub fn new(layout: Layout, spacing: [f64; 3], bc: [[AxisBc; 2]; 3], sigma: f64, kappa: f64) -> Self {
+    pub fn new(
+        layout: Layout,
+        spacing: [f64; 3],
+        bc: [[AxisBc; 2]; 3],
+        sigma: f64,
+        kappa: f64,
+    ) -> Self {
         let sequence = coarsening_sequence(layout.cells, spacing, layout.periodic);
         let mut levels: Vec<Level> = sequence
             .iter()
@@ -123,7 +129,9 @@ impl StencilOperator {
                 Level {
                     layout: level_layout,
                     ghosts: Layout::new(cells, layout.centring, active),
-                    axes: std::array::from_fn(|a| AxisStencil::new(cells[a], h[a], layout.centring[a], bc[a])),
+                    axes: std::array::from_fn(|a| {
+                        AxisStencil::new(cells[a], h[a], layout.centring[a], bc[a])
+                    }),
                     to_coarser: None,
                 }
             })
@@ -174,7 +182,11 @@ impl StencilOperator {
             let inverse = |i: usize| 1.0 / (sigma - kappa * (ax.centre[i] + diag_yz));
             let (inv_lo, inv_mid, inv_hi) = (inverse(lo), inverse(mid), inverse(hi));
             let (my, py, mz, pz) = (ay.minus[j], ay.plus[j], az.minus[k], az.plus[k]);
-            let first = if (lo + j + k) % 2 == colour { lo } else { lo + 1 };
+            let first = if (lo + j + k) % 2 == colour {
+                lo
+            } else {
+                lo + 1
+            };
             let mut i = first;
             while i <= hi {
                 let n = row + i;
@@ -205,10 +217,15 @@ impl StencilOperator {
     fn sum_over_unknowns(&self, level: usize, field: &Field) -> f64 {
         let layout = &self.levels[level].layout;
         let (lo, hi) = layout.range[0];
-        sum_rows(layout.rows_j(), layout.rows_k(), layout.unknowns(), |j, k| {
-            let row = field.index(0, j, k);
-            field.data[row + lo..=row + hi].iter().sum()
-        })
+        sum_rows(
+            layout.rows_j(),
+            layout.rows_k(),
+            layout.unknowns(),
+            |j, k| {
+                let row = field.index(0, j, k);
+                field.data[row + lo..=row + hi].iter().sum()
+            },
+        )
     }
 }
 
@@ -219,7 +236,10 @@ fn row_pairs(source: &Field, ty: &Taps, tz: &Taps) -> ([(usize, f64); 9], usize)
     let mut len = 0;
     for c in 0..tz.len {
         for b in 0..ty.len {
-            pairs[len] = (source.index(0, ty.index[b], tz.index[c]), ty.weight[b] * tz.weight[c]);
+            pairs[len] = (
+                source.index(0, ty.index[b], tz.index[c]),
+                ty.weight[b] * tz.weight[c],
+            );
             len += 1;
         }
     }
@@ -259,28 +279,33 @@ impl MultigridOperator for StencilOperator {
         let (sigma, kappa) = (self.sigma, self.kappa);
         let rs = SharedMut::new(&mut r.data);
         let x = &*x;
-        max_rows(layout.rows_j(), layout.rows_k(), layout.unknowns(), |j, k| {
-            let row = x.index(0, j, k);
-            let cyz = ay.centre[j] + az.centre[k];
-            let (my, py, mz, pz) = (ay.minus[j], ay.plus[j], az.minus[k], az.plus[k]);
-            let mut max = 0.0f64;
-            for i in lo..=hi {
-                let n = row + i;
-                let d = &x.data;
-                let laplacian = ax.minus[i] * d[n - sx]
-                    + ax.plus[i] * d[n + sx]
-                    + my * d[n - sy]
-                    + py * d[n + sy]
-                    + mz * d[n - sz]
-                    + pz * d[n + sz]
-                    + (ax.centre[i] + cyz) * d[n];
-                let value = b.data[n] - (sigma * d[n] - kappa * laplacian);
-                // SAFETY: each row task writes only its own row of r.
-                unsafe { rs.set(n, value) };
-                max = max.max(value.abs());
-            }
-            max
-        })
+        max_rows(
+            layout.rows_j(),
+            layout.rows_k(),
+            layout.unknowns(),
+            |j, k| {
+                let row = x.index(0, j, k);
+                let cyz = ay.centre[j] + az.centre[k];
+                let (my, py, mz, pz) = (ay.minus[j], ay.plus[j], az.minus[k], az.plus[k]);
+                let mut max = 0.0f64;
+                for i in lo..=hi {
+                    let n = row + i;
+                    let d = &x.data;
+                    let laplacian = ax.minus[i] * d[n - sx]
+                        + ax.plus[i] * d[n + sx]
+                        + my * d[n - sy]
+                        + py * d[n + sy]
+                        + mz * d[n - sz]
+                        + pz * d[n + sz]
+                        + (ax.centre[i] + cyz) * d[n];
+                    let value = b.data[n] - (sigma * d[n] - kappa * laplacian);
+                    // SAFETY: each row task writes only its own row of r.
+                    unsafe { rs.set(n, value) };
+                    max = max.max(value.abs());
+                }
+                max
+            },
+        )
     }
 
     fn smooth(&self, level: usize, x: &mut Field, b: &Field, sweeps: usize) {
@@ -302,35 +327,51 @@ impl MultigridOperator for StencilOperator {
     }
 
     fn restrict(&self, fine_level: usize, fine: &Field, coarse: &mut Field) {
-        let transfer = self.levels[fine_level].to_coarser.as_ref().expect("a coarser level");
+        let transfer = self.levels[fine_level]
+            .to_coarser
+            .as_ref()
+            .expect("a coarser level");
         let layout = &self.levels[fine_level + 1].layout;
         let dims = coarse.dims;
         let cs = SharedMut::new(&mut coarse.data);
-        for_each_row(layout.rows_j(), layout.rows_k(), layout.unknowns(), |j, k| {
-            let rows = row_pairs(fine, &transfer[1].restrict[j], &transfer[2].restrict[k]);
-            let row = dims[0] * (j + dims[1] * k);
-            for i in layout.range[0].0..=layout.range[0].1 {
-                // SAFETY: each row task writes only its own row.
-                unsafe { cs.set(row + i, gather(&fine.data, &rows, &transfer[0].restrict[i])) };
-            }
-        });
+        for_each_row(
+            layout.rows_j(),
+            layout.rows_k(),
+            layout.unknowns(),
+            |j, k| {
+                let rows = row_pairs(fine, &transfer[1].restrict[j], &transfer[2].restrict[k]);
+                let row = dims[0] * (j + dims[1] * k);
+                for i in layout.range[0].0..=layout.range[0].1 {
+                    // SAFETY: each row task writes only its own row.
+                    unsafe { cs.set(row + i, gather(&fine.data, &rows, &transfer[0].restrict[i])) };
+                }
+            },
+        );
     }
 
     fn prolong_add(&self, fine_level: usize, coarse: &Field, fine: &mut Field) {
-        let transfer = self.levels[fine_level].to_coarser.as_ref().expect("a coarser level");
+        let transfer = self.levels[fine_level]
+            .to_coarser
+            .as_ref()
+            .expect("a coarser level");
         let layout = &self.levels[fine_level].layout;
         let dims = fine.dims;
         let fs = SharedMut::new(&mut fine.data);
-        for_each_row(layout.rows_j(), layout.rows_k(), layout.unknowns(), |j, k| {
-            let rows = row_pairs(coarse, &transfer[1].prolong[j], &transfer[2].prolong[k]);
-            let row = dims[0] * (j + dims[1] * k);
-            for i in layout.range[0].0..=layout.range[0].1 {
-                let n = row + i;
-                let correction = gather(&coarse.data, &rows, &transfer[0].prolong[i]);
-                // SAFETY: each row task reads and writes only its own row of `fine`.
-                unsafe { fs.set(n, fs.get(n) + correction) };
-            }
-        });
+        for_each_row(
+            layout.rows_j(),
+            layout.rows_k(),
+            layout.unknowns(),
+            |j, k| {
+                let rows = row_pairs(coarse, &transfer[1].prolong[j], &transfer[2].prolong[k]);
+                let row = dims[0] * (j + dims[1] * k);
+                for i in layout.range[0].0..=layout.range[0].1 {
+                    let n = row + i;
+                    let correction = gather(&coarse.data, &rows, &transfer[0].prolong[i]);
+                    // SAFETY: each row task reads and writes only its own row of `fine`.
+                    unsafe { fs.set(n, fs.get(n) + correction) };
+                }
+            },
+        );
         wrap_periodic(fine, &self.levels[fine_level].ghosts);
     }
 
@@ -344,13 +385,18 @@ impl MultigridOperator for StencilOperator {
         let (lo, hi) = layout.range[0];
         let dims = field.dims;
         let fs = SharedMut::new(&mut field.data);
-        for_each_row(layout.rows_j(), layout.rows_k(), layout.unknowns(), |j, k| {
-            let row = dims[0] * (j + dims[1] * k);
-            for i in lo..=hi {
-                // SAFETY: each row task writes only its own row.
-                unsafe { fs.set(row + i, fs.get(row + i) - mean) };
-            }
-        });
+        for_each_row(
+            layout.rows_j(),
+            layout.rows_k(),
+            layout.unknowns(),
+            |j, k| {
+                let row = dims[0] * (j + dims[1] * k);
+                for i in lo..=hi {
+                    // SAFETY: each row task writes only its own row.
+                    unsafe { fs.set(row + i, fs.get(row + i) - mean) };
+                }
+            },
+        );
         wrap_periodic(field, &ghosts);
     }
 }

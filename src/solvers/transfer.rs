@@ -91,7 +91,13 @@ impl AxisTransfer {
                 let wrap = |i: usize| -> Option<usize> {
                     // Fine node index to an unknown index, or None for a wall node.
                     if periodic {
-                        Some(if i == 0 { nf } else if i == nf + 1 { 1 } else { i })
+                        Some(if i == 0 {
+                            nf
+                        } else if i == nf + 1 {
+                            1
+                        } else {
+                            i
+                        })
                     } else if i == 0 || i >= nf {
                         None
                     } else {
@@ -99,7 +105,12 @@ impl AxisTransfer {
                     }
                 };
                 let last_coarse = if periodic { nc } else { nc - 1 };
-                for (c, taps) in restrict.iter_mut().enumerate().take(last_coarse + 1).skip(1) {
+                for (c, taps) in restrict
+                    .iter_mut()
+                    .enumerate()
+                    .take(last_coarse + 1)
+                    .skip(1)
+                {
                     for (offset, weight) in [(0usize, 0.25), (1, 0.5), (2, 0.25)] {
                         if let Some(i) = wrap(2 * c + offset - 1) {
                             taps.push(i, weight);
@@ -108,7 +119,13 @@ impl AxisTransfer {
                 }
                 let coarse = |c: usize| -> Option<usize> {
                     if periodic {
-                        Some(if c == 0 { nc } else if c == nc + 1 { 1 } else { c })
+                        Some(if c == 0 {
+                            nc
+                        } else if c == nc + 1 {
+                            1
+                        } else {
+                            c
+                        })
                     } else if c == 0 || c >= nc {
                         None
                     } else {
@@ -122,7 +139,7 @@ impl AxisTransfer {
                             taps.push(c, 1.0);
                         }
                     } else {
-                        for c in [(i - 1) / 2, (i + 1) / 2] {
+                        for c in [i / 2, i / 2 + 1] {
                             if let Some(c) = coarse(c) {
                                 taps.push(c, 0.5);
                             }
@@ -140,7 +157,9 @@ mod tests {
     use super::*;
 
     fn apply(taps: &Taps, values: &[f64]) -> f64 {
-        (0..taps.len).map(|t| taps.weight[t] * values[taps.index[t]]).sum()
+        (0..taps.len)
+            .map(|t| taps.weight[t] * values[taps.index[t]])
+            .sum()
     }
 
     #[test]

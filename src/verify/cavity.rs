@@ -51,7 +51,12 @@ pub const GHIA_RE1000_U: [(f64, f64); 17] = [
 ];
 
 /// The steady centreline profile: returns (max deviation, time, steps).
-pub fn cavity_deviation(n: usize, reynolds: f64, reference: &[(f64, f64)], t_max: f64) -> (f64, f64, u64) {
+pub fn cavity_deviation(
+    n: usize,
+    reynolds: f64,
+    reference: &[(f64, f64)],
+    t_max: f64,
+) -> (f64, f64, u64) {
     assert!(n % 2 == 0, "the centreline x = 0.5 must be a face");
     let h = 1.0 / n as f64;
     let wall = Boundary::Wall { velocity: [0.0; 3] };
@@ -77,8 +82,15 @@ pub fn cavity_deviation(n: usize, reynolds: f64, reference: &[(f64, f64)], t_max
     let mut solver = FluidSolver::new(grid.clone(), props, tolerances);
     let mut state = FluidState::at_rest(&grid);
     while state.time < t_max {
-        let dt = cfl_time_step(&grid, &state.velocity, 0.5, [0.0; 3], state.previous_dt, None)
-            .expect("the lid bounds the step");
+        let dt = cfl_time_step(
+            &grid,
+            &state.velocity,
+            0.5,
+            [0.0; 3],
+            state.previous_dt,
+            None,
+        )
+        .expect("the lid bounds the step");
         let before = state.velocity.clone();
         solver.step(&mut state, dt);
         let rate = (0..2)

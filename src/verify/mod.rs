@@ -7,7 +7,7 @@ mod multigrid;
 mod poiseuille;
 mod taylor_green;
 
-pub use cavity::{ghia_re1000_centreline, ghia_re100_centreline, GHIA_RE100_U, GHIA_RE1000_U};
+pub use cavity::{ghia_re1000_centreline, ghia_re100_centreline, GHIA_RE1000_U, GHIA_RE100_U};
 pub use multigrid::{multigrid_neumann_64, multigrid_periodic_64, projection_divergence};
 pub use poiseuille::poiseuille_profile;
 pub use taylor_green::{taylor_green_spatial_order, taylor_green_temporal_order};

@@ -18,7 +18,11 @@ const CYCLES: usize = 10;
 fn reduction_per_cycle(periodic: bool) -> (f64, Vec<f64>) {
     let n = 64;
     let layout = crate::grid::Layout::new([n; 3], [crate::grid::Centring::Cell; 3], [periodic; 3]);
-    let bc = if periodic { AxisBc::Periodic } else { AxisBc::Neumann };
+    let bc = if periodic {
+        AxisBc::Periodic
+    } else {
+        AxisBc::Neumann
+    };
     let op = StencilOperator::new(layout, [1.0 / n as f64; 3], [[bc; 2]; 3], 0.0, 1.0);
     let mut rng = ChaCha8Rng::seed_from_u64(2026);
     let mut b = Field::zeros([n; 3]);

@@ -68,7 +68,8 @@ pub fn poiseuille_profile() -> Outcome {
         error,
         criterion: format!("≤ {tolerance}"),
         passed: error <= tolerance,
-        source: "plane Poiseuille flow, exact parabola (VALIDATION.md §5.1 with τ_y = 0, n = 1)".into(),
+        source: "plane Poiseuille flow, exact parabola (VALIDATION.md §5.1 with τ_y = 0, n = 1)"
+            .into(),
         detail: format!("steady after {steps} steps of Δt = 0.05 H²/ν"),
         seconds: start.elapsed().as_secs_f64(),
     }

@@ -60,7 +60,9 @@ fn run(n: usize, steps: usize) -> [Field; 3] {
     for j in 1..=n {
         for i in 1..=n {
             let (x, y) = ((i as f64 - 0.5) * h, (j as f64 - 0.5) * h);
-            state.pressure.set(i, j, 1, 0.25 * ((2.0 * x).cos() + (2.0 * y).cos()));
+            state
+                .pressure
+                .set(i, j, 1, 0.25 * ((2.0 * x).cos() + (2.0 * y).cos()));
         }
     }
     let mut solver = FluidSolver::new(grid, props, tolerances);
@@ -84,7 +86,14 @@ fn max_difference(n: usize, a: &[Field; 3], b: &[Field; 3]) -> f64 {
     max
 }
 
-fn order_outcome(name: &str, quantity: &str, orders: &[f64], required: f64, detail: String, start: Instant) -> Outcome {
+fn order_outcome(
+    name: &str,
+    quantity: &str,
+    orders: &[f64],
+    required: f64,
+    detail: String,
+    start: Instant,
+) -> Outcome {
     let measured = orders.iter().cloned().fold(f64::INFINITY, f64::min);
     Outcome {
         name: name.into(),
@@ -135,8 +144,14 @@ pub fn taylor_green_temporal_order() -> Outcome {
     let start = Instant::now();
     let n = 32;
     let solutions: Vec<[Field; 3]> = [20usize, 40, 80, 160].iter().map(|&s| run(n, s)).collect();
-    let differences: Vec<f64> = solutions.windows(2).map(|w| max_difference(n, &w[0], &w[1])).collect();
-    let orders: Vec<f64> = differences.windows(2).map(|d| (d[0] / d[1]).log2()).collect();
+    let differences: Vec<f64> = solutions
+        .windows(2)
+        .map(|w| max_difference(n, &w[0], &w[1]))
+        .collect();
+    let orders: Vec<f64> = differences
+        .windows(2)
+        .map(|d| (d[0] / d[1]).log2())
+        .collect();
     let detail = format!(
         "successive differences (Δt = 1/20…1/160): {:.3e} {:.3e} {:.3e}; orders {:.3} {:.3}",
         differences[0], differences[1], differences[2], orders[0], orders[1]

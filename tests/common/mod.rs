@@ -1,0 +1,41 @@
+//! Helpers shared by the integration tests.
+#![allow(dead_code)]
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+/// Runs the `settle` binary with `args` in `dir`.
+pub fn settle(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_settle"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("the settle binary runs")
+}
+
+/// A small valid case: 2-D lid-driven cavity, 16², a few steps.
+pub const SMALL_CAVITY: &str = r#"
+[domain]
+size = [1.0, 1.0, 0.0625]
+cells = [16, 16, 1]
+
+[boundary]
+x_min = "wall"
+x_max = "wall"
+y_min = "wall"
+y_max = { type = "wall", velocity = [1.0, 0.0, 0.0] }
+z_min = "periodic"
+z_max = "periodic"
+
+[fluid]
+density = 1.0
+viscosity = 0.01
+
+[time]
+steps = 20
+cfl = 0.5
+
+[output]
+series_every = 5
+fields_interval = 0.05
+"#;

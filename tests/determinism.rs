@@ -1,0 +1,63 @@
+//! Results do not depend on the thread count: a 32³ cavity (large enough for the parallel
+//! kernels to split) advanced 8 steps on 1 and on 2 threads gives bit-identical fields.
+
+use settle::config::Case;
+use settle::fluid::{cfl_time_step, FluidSolver, FluidState};
+
+const CASE: &str = r#"
+[domain]
+size = [1.0, 1.0, 1.0]
+cells = [32, 32, 32]
+[boundary]
+x_min = "wall"
+x_max = "wall"
+y_min = "wall"
+y_max = { type = "wall", velocity = [1.0, 0.0, 0.5] }
+z_min = "periodic"
+z_max = "periodic"
+[fluid]
+density = 1.0
+viscosity = 0.001
+[time]
+steps = 8
+"#;
+
+fn run_on(threads: usize) -> FluidState {
+    let case = Case::from_toml(CASE, "determinism.toml").unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    pool.install(|| {
+        let mut solver = FluidSolver::new(case.grid.clone(), case.fluid, case.solver);
+        let mut state = FluidState::at_rest(&case.grid);
+        for _ in 0..8 {
+            let dt = cfl_time_step(
+                &case.grid,
+                &state.velocity,
+                0.5,
+                [0.0; 3],
+                state.previous_dt,
+                None,
+            )
+            .unwrap();
+            solver.step(&mut state, dt);
+        }
+        state
+    })
+}
+
+#[test]
+fn fields_are_bit_identical_on_one_and_two_threads() {
+    let one = run_on(1);
+    let two = run_on(2);
+    assert!(one.velocity[0].data.iter().any(|&u| u != 0.0));
+    for c in 0..3 {
+        assert!(
+            one.velocity[c].data == two.velocity[c].data,
+            "component {c} differs"
+        );
+    }
+    assert!(one.pressure.data == two.pressure.data, "pressure differs");
+    assert_eq!(one.time.to_bits(), two.time.to_bits());
+}

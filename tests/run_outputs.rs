@@ -1,0 +1,117 @@
+//! A run's folder, exit statuses and failure handling (issue 2, "Outputs" and "health check").
+
+mod common;
+use common::{settle, SMALL_CAVITY};
+use settle::config::Case;
+
+#[test]
+fn a_run_writes_the_resolved_case_the_series_and_snapshots() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("cavity.toml"), SMALL_CAVITY).unwrap();
+    let out = settle(
+        &["run", "cavity.toml", "--out", "run", "--threads", "2"],
+        dir.path(),
+    );
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let run = dir.path().join("run");
+
+    // The resolved case has every default and parses to the same case.
+    let resolved = std::fs::read_to_string(run.join("case.toml")).unwrap();
+    for key in [
+        "divergence_tolerance",
+        "max_cycles",
+        "max_cfl",
+        "origin",
+        "gravity",
+        "body_force",
+    ] {
+        assert!(
+            resolved.contains(key),
+            "resolved case lacks {key}:\n{resolved}"
+        );
+    }
+    let original = Case::from_toml(SMALL_CAVITY, "cavity.toml").unwrap();
+    assert_eq!(Case::from_toml(&resolved, "case.toml").unwrap(), original);
+
+    // The time series has a row every 5 steps with the documented columns.
+    let series = std::fs::read_to_string(run.join("timeseries.csv")).unwrap();
+    let mut lines = series.lines();
+    let header = lines.next().unwrap();
+    assert_eq!(
+        header,
+        "step,time,dt,kinetic_energy,max_divergence,max_divergence_dt,cfl,pressure_cycles,pressure_residual,viscous_cycles,viscous_residual,wall_time"
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(
+        rows.iter().map(|r| r[0] as u64).collect::<Vec<_>>(),
+        vec![5, 10, 15, 20]
+    );
+    for row in &rows {
+        assert!(row[3] > 0.0, "the lid puts energy in");
+        assert!(
+            row[5] <= original.solver.divergence_tolerance,
+            "divergence within tolerance"
+        );
+        assert!(row[6] <= 0.5 + 1e-9, "CFL within the target");
+    }
+    assert!(run.join("fields.pvd").exists());
+    assert!(run.join("fields/step_00000000.vtr").exists());
+    assert!(run.join("fields/step_00000020.vtr").exists());
+}
+
+#[test]
+fn a_diverging_run_stops_with_status_1_and_saves_the_last_healthy_state() {
+    let dir = tempfile::tempdir().unwrap();
+    // Re = 10⁴ at a fixed step 20 times the advective limit: the CFL check must stop it.
+    let case = SMALL_CAVITY
+        .replace("viscosity = 0.01", "viscosity = 0.0001")
+        .replace("cfl = 0.5", "dt = 0.5")
+        .replace("steps = 20", "steps = 200")
+        .replace("[output]", "[health]\nevery = 1\nmax_cfl = 2.0\n[output]");
+    std::fs::write(dir.path().join("unstable.toml"), case).unwrap();
+    let out = settle(&["run", "unstable.toml", "--out", "run"], dir.path());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("diverged at step"), "{stderr}");
+    assert!(stderr.contains("health.max_cfl"), "{stderr}");
+    assert!(dir.path().join("run/fields/last_good.vtr").exists());
+    assert!(dir.path().join("run/timeseries.csv").exists());
+    assert!(!stderr.contains("panicked"));
+}
+
+#[test]
+fn help_has_examples_and_verify_lists_every_case() {
+    let dir = tempfile::tempdir().unwrap();
+    for args in [
+        vec!["--help"],
+        vec!["run", "--help"],
+        vec!["verify", "--help"],
+        vec!["bench", "fluid", "--help"],
+    ] {
+        let out = settle(&args, dir.path());
+        assert!(out.status.success());
+        assert!(
+            String::from_utf8_lossy(&out.stdout).contains("Examples:"),
+            "{args:?}"
+        );
+    }
+    let out = settle(&["verify", "--list"], dir.path());
+    let listing = String::from_utf8_lossy(&out.stdout);
+    for case in settle::verify::registry() {
+        assert!(listing.contains(case.name), "{} not listed", case.name);
+    }
+}
+
+#[test]
+fn the_bundled_example_is_a_valid_case() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/sweeps/examples/cavity.toml");
+    let case = Case::load(std::path::Path::new(path)).unwrap();
+    assert_eq!(case.grid.cells, [64, 64, 1]);
+}

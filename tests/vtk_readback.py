@@ -1,0 +1,58 @@
+"""Reads settle's VTK output with the real VTK library; called by tests/vtk_readback.rs."""
+import os
+import sys
+import xml.etree.ElementTree as ET
+
+import vtk
+from vtk.util.numpy_support import vtk_to_numpy
+
+
+def read(path):
+    reader = vtk.vtkXMLRectilinearGridReader()
+    reader.SetFileName(path)
+    reader.Update()
+    grid = reader.GetOutput()
+    assert grid.GetNumberOfCells() > 0, f"{path}: no cells read"
+    return grid
+
+
+def arrays(grid):
+    data = grid.GetCellData()
+    return {data.GetArrayName(i): vtk_to_numpy(data.GetArray(i)) for i in range(data.GetNumberOfArrays())}
+
+
+def linear(path):
+    grid = read(path)
+    assert grid.GetDimensions() == (5, 4, 3), grid.GetDimensions()
+    x = vtk_to_numpy(grid.GetXCoordinates())
+    assert abs(x[0] - 1.0) < 1e-14 and abs(x[-1] - 3.0) < 1e-14, x
+    a = arrays(grid)
+    centres = []
+    for k in range(2):
+        for j in range(3):
+            for i in range(4):
+                centres.append((1.0 + 0.5 * (i + 0.5), 2.0 + 0.5 * (j + 0.5), 3.0 + 0.5 * (k + 0.5)))
+    for n, (cx, cy, cz) in enumerate(centres):
+        u = a["velocity"][n]
+        assert abs(u[0] - cx) < 1e-12 and abs(u[1] - (10 + cy)) < 1e-12 and abs(u[2] - (100 + cz)) < 1e-12, (n, u)
+        assert abs(a["pressure"][n] - (cx + 2 * cy + 3 * cz)) < 1e-12, (n, a["pressure"][n])
+        assert abs(a["divergence"][n] - 3.0) < 1e-12, (n, a["divergence"][n])
+    print(f"linear field: {len(centres)} cells match")
+
+
+def pvd(path):
+    root = ET.parse(path).getroot()
+    entries = root.find("Collection").findall("DataSet")
+    assert len(entries) >= 2, "initial and final snapshots expected"
+    times = [float(e.get("timestep")) for e in entries]
+    assert times == sorted(times) and times[0] == 0.0, times
+    for e in entries:
+        grid = read(os.path.join(os.path.dirname(path), e.get("file")))
+        a = arrays(grid)
+        assert set(a) == {"velocity", "pressure", "divergence"}, set(a)
+        assert a["velocity"].shape == (grid.GetNumberOfCells(), 3)
+    print(f"{len(entries)} snapshots open, times {times}")
+
+
+if __name__ == "__main__":
+    {"linear": linear, "pvd": pvd}[sys.argv[1]](sys.argv[2])

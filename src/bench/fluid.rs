@@ -22,6 +22,8 @@ pub struct FluidBench {
     pub viscous_cycles_per_step: f64,
     pub multigrid_factor: f64,
     pub bytes_per_cell: f64,
+    /// Share of the step time in advection + right-hand side, viscous solve, projection.
+    pub phase_shares: [f64; 3],
     pub divergence_tolerance: f64,
     pub seconds: f64,
 }
@@ -78,10 +80,14 @@ pub fn bench_fluid(
         advance(&mut state);
     }
     let (mut pressure_cycles, mut viscous_cycles, mut log_reduction) = (0usize, 0usize, 0.0f64);
+    let mut phases = [0.0f64; 3];
     let start = Instant::now();
     for _ in 0..steps {
         let stats = advance(&mut state);
         pressure_cycles += stats.pressure.cycles;
+        phases[0] += stats.seconds.explicit;
+        phases[1] += stats.seconds.viscous;
+        phases[2] += stats.seconds.projection;
         viscous_cycles += stats.viscous.iter().map(|s| s.cycles).sum::<usize>();
         if stats.pressure.cycles > 0 && stats.pressure.initial_residual > 0.0 {
             log_reduction += (stats.pressure.final_residual / stats.pressure.initial_residual).ln();
@@ -110,6 +116,7 @@ pub fn bench_fluid(
             0.0
         },
         bytes_per_cell: (state_bytes + solver.bytes()) as f64 / cells,
+        phase_shares: phases.map(|p| p / seconds),
         divergence_tolerance: case.solver.divergence_tolerance,
         seconds,
     })

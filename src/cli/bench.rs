@@ -45,7 +45,10 @@ pub fn run(command: BenchCommand) -> Result<(), Failure> {
         .map_err(|e| Failure::bad_input(e.to_string()))?;
         if !args.json {
             println!(
-                "fluid {n}³ cavity, {t} thread(s): {ns:.1} ns/cell/step, {pc:.2} pressure V-cycles/step (factor {f:.3}), {vc:.2} viscous V-cycles/step, {b:.0} B/cell, max|div u|dt ≤ {tol:e}, {s:.2} s for {steps} steps",
+                "fluid {n}³ cavity, {t} thread(s): {ns:.1} ns/cell/step, {pc:.2} pressure V-cycles/step (factor {f:.3}), {vc:.2} viscous V-cycles/step, {b:.0} B/cell, max|div u|dt ≤ {tol:e}, {s:.2} s for {steps} steps (advection+rhs {p0:.0} %, viscous {p1:.0} %, projection {p2:.0} %)",
+                p0 = 100.0 * result.phase_shares[0],
+                p1 = 100.0 * result.phase_shares[1],
+                p2 = 100.0 * result.phase_shares[2],
                 n = result.n,
                 t = result.threads,
                 ns = result.ns_per_cell_step,

@@ -15,6 +15,7 @@ use super::{advection, Projection, Viscous};
 use crate::grid::{fill_velocity_ghosts, wrap_periodic, Field, Grid};
 use crate::parallel::{for_each_row, SharedMut};
 use crate::solvers::SolveStats;
+use std::time::Instant;
 
 /// Constant fluid properties.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -104,6 +105,16 @@ pub struct StepStats {
     pub dt: f64,
     pub pressure: SolveStats,
     pub viscous: [SolveStats; 3],
+    /// Wall time of the phases [s]: advection and right-hand side, viscous solve, projection.
+    pub seconds: PhaseSeconds,
+}
+
+/// Wall time of the phases of one step [s].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PhaseSeconds {
+    pub explicit: f64,
+    pub viscous: f64,
+    pub projection: f64,
 }
 
 /// Operators and work arrays of the fluid solver, allocated once.
@@ -149,6 +160,7 @@ impl FluidSolver {
         let grid = &self.grid;
         let props = self.properties;
         let coefficients = Bdf2::new(dt, state.previous_dt);
+        let clock = Instant::now();
 
         fill_velocity_ghosts(grid, &mut state.velocity);
         advection(grid, &state.velocity, &mut self.advection);
@@ -171,6 +183,7 @@ impl FluidSolver {
                 *g = b0 * u + b1 * *g;
             }
         }
+        let explicit_done = clock.elapsed().as_secs_f64();
         let viscous = self.viscous.solve(
             grid,
             &mut state.velocity,
@@ -178,6 +191,7 @@ impl FluidSolver {
             coefficients.alpha[0] / dt,
         );
 
+        let viscous_done = clock.elapsed().as_secs_f64();
         let pressure = self.projection.project(
             grid,
             &mut state.velocity,
@@ -196,6 +210,7 @@ impl FluidSolver {
             *p += phi - mu * div;
         }
 
+        let projection_done = clock.elapsed().as_secs_f64();
         std::mem::swap(&mut state.previous_advection, &mut self.advection);
         state.time += dt;
         state.step += 1;
@@ -205,6 +220,11 @@ impl FluidSolver {
             dt,
             pressure,
             viscous,
+            seconds: PhaseSeconds {
+                explicit: explicit_done,
+                viscous: viscous_done - explicit_done,
+                projection: projection_done - viscous_done,
+            },
         }
     }
 }

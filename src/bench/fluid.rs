@@ -29,7 +29,7 @@ pub struct FluidBench {
 }
 
 /// The benchmark case as a case file, so it is validated like any other.
-fn cavity_case(n: usize) -> String {
+fn cavity_case(n: usize, divergence_tolerance: f64) -> String {
     let h = 1.0 / n as f64;
     format!(
         r#"
@@ -50,6 +50,8 @@ viscosity = 0.01
 steps = 1
 cfl = 0.5
 dt_max = {h}
+[solver]
+divergence_tolerance = {divergence_tolerance:e}
 "#
     )
 }
@@ -59,8 +61,9 @@ pub fn bench_fluid(
     n: usize,
     steps: usize,
     warmup: usize,
+    divergence_tolerance: f64,
 ) -> Result<FluidBench, crate::config::CaseError> {
-    let case = Case::from_toml(&cavity_case(n), "bench cavity")?;
+    let case = Case::from_toml(&cavity_case(n, divergence_tolerance), "bench cavity")?;
     let grid = case.grid.clone();
     let mut solver = FluidSolver::new(grid.clone(), case.fluid, case.solver);
     let mut state = FluidState::at_rest(&grid);

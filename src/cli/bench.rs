@@ -24,6 +24,9 @@ pub struct FluidArgs {
     /// Worker threads [default: 1 and all cores].
     #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
     pub threads: Option<u16>,
+    /// Pressure tolerance, max|div u| dt after each projection.
+    #[arg(long, default_value_t = 1e-9)]
+    pub divergence_tolerance: f64,
     /// Print the results as JSON.
     #[arg(long)]
     pub json: bool,
@@ -40,7 +43,7 @@ pub fn run(command: BenchCommand) -> Result<(), Failure> {
     let mut results: Vec<FluidBench> = Vec::new();
     for threads in thread_counts {
         let result = with_threads(Some(threads), || {
-            bench_fluid(args.n, args.steps as usize, 5)
+            bench_fluid(args.n, args.steps as usize, 5, args.divergence_tolerance)
         })?
         .map_err(|e| Failure::bad_input(e.to_string()))?;
         if !args.json {

@@ -19,6 +19,8 @@ pub use diagnostics::{
     cfl_number, divergence_field, kinetic_energy, max_divergence, max_speed_per_axis,
 };
 pub use projection::Projection;
-pub use step::{Bdf2, FluidProperties, FluidSolver, FluidState, PhaseSeconds, SolverSettings, StepStats};
+pub use step::{
+    Bdf2, FluidProperties, FluidSolver, FluidState, PhaseSeconds, SolverSettings, StepStats,
+};
 pub use timestep::cfl_time_step;
 pub use viscous::Viscous;

@@ -4,7 +4,8 @@
 //! solve the coarse correction $A_{\ell+1} e = b_{\ell+1}$ by recursion from $e = 0$, prolong
 //! $x \leftarrow x + P e$, post-smooth. The coarsest level is solved by the operator itself.
 //! Singular operators (constant null space: periodic or all-Neumann Poisson) have the mean
-//! removed from the right-hand side before the solve and from the solution after every cycle.
+//! removed from the right-hand side before the solve and from the solution after it (the mean
+//! of an iterate does not change its residual, so the cycles need not remove it).
 //!
 //! Convergence is judged in the max norm of the residual, which the caller states in physical
 //! terms (for the pressure, as $\max|\nabla\cdot u|\,\Delta t$).
@@ -139,6 +140,9 @@ impl Multigrid {
             stats.final_residual = operator.residual(0, x, b, &mut self.residuals[0]);
             stats.converged = stats.final_residual <= tolerance;
         }
+        if operator.is_singular() {
+            operator.remove_mean(0, x);
+        }
         stats
     }
 
@@ -154,9 +158,6 @@ impl Multigrid {
             &mut self.rhs[1..],
             &mut self.residuals[..],
         );
-        if operator.is_singular() {
-            operator.remove_mean(0, x);
-        }
     }
 }
 

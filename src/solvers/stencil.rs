@@ -174,41 +174,49 @@ impl StencilOperator {
         let (sigma, kappa) = (self.sigma, self.kappa);
         let xs = SharedMut::new(&mut x.data);
         let cells = layout.unknowns();
-        // Interior rows along x share one diagonal; only the first and last differ.
-        let mid = (lo + 1).min(hi);
+        // Along x only the first and last unknowns have their own coefficients; the interior
+        // shares one set, scaled once per row: x_n = b_n / a_nn + Σ (κ a_nm / a_nn) x_m.
         for_each_row(layout.rows_j(), layout.rows_k(), cells, |j, k| {
             let row = b.index(0, j, k);
             let diag_yz = ay.centre[j] + az.centre[k];
-            let inverse = |i: usize| 1.0 / (sigma - kappa * (ax.centre[i] + diag_yz));
-            let (inv_lo, inv_mid, inv_hi) = (inverse(lo), inverse(mid), inverse(hi));
-            let (my, py, mz, pz) = (ay.minus[j], ay.plus[j], az.minus[k], az.plus[k]);
-            let first = if (lo + j + k) % 2 == colour {
-                lo
-            } else {
-                lo + 1
+            let coefficients = |i: usize| {
+                let inv = 1.0 / (sigma - kappa * (ax.centre[i] + diag_yz));
+                let c = kappa * inv;
+                [
+                    inv,
+                    c * ax.minus[i],
+                    c * ax.plus[i],
+                    c * ay.minus[j],
+                    c * ay.plus[j],
+                    c * az.minus[k],
+                    c * az.plus[k],
+                ]
             };
-            let mut i = first;
-            while i <= hi {
-                let n = row + i;
-                let inv_diag = if i == lo {
-                    inv_lo
-                } else if i == hi {
-                    inv_hi
-                } else {
-                    inv_mid
-                };
-                // SAFETY: cell n has `colour`; its neighbours have the other colour (periodic
-                // axes have even counts or one cell), and only `colour` cells are written now.
-                unsafe {
-                    let off = ax.minus[i] * xs.get(n - sx)
-                        + ax.plus[i] * xs.get(n + sx)
-                        + my * xs.get(n - sy)
-                        + py * xs.get(n + sy)
-                        + mz * xs.get(n - sz)
-                        + pz * xs.get(n + sz);
-                    xs.set(n, (b.data[n] + kappa * off) * inv_diag);
+            // SAFETY: cell n has `colour`; its neighbours have the other colour (periodic axes
+            // have even counts or one cell), and only `colour` cells are written now.
+            let update = |n: usize, c: &[f64; 7]| unsafe {
+                let value = c[0] * b.data[n]
+                    + c[1] * xs.get(n - sx)
+                    + c[2] * xs.get(n + sx)
+                    + c[3] * xs.get(n - sy)
+                    + c[4] * xs.get(n + sy)
+                    + c[5] * xs.get(n - sz)
+                    + c[6] * xs.get(n + sz);
+                xs.set(n, value);
+            };
+            let parity = |i: usize| (i + j + k) % 2 == colour;
+            if parity(lo) {
+                update(row + lo, &coefficients(lo));
+            }
+            if hi > lo + 1 {
+                let interior = coefficients(lo + 1);
+                let first = if parity(lo + 1) { lo + 1 } else { lo + 2 };
+                for i in (first..hi).step_by(2) {
+                    update(row + i, &interior);
                 }
-                i += 2;
+            }
+            if hi > lo && parity(hi) {
+                update(row + hi, &coefficients(hi));
             }
         });
         wrap_periodic(x, &lv.ghosts);

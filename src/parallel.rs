@@ -31,6 +31,35 @@ where
     }
 }
 
+/// Like [`for_each_row`], with a scratch buffer of `scratch_len` values per task (its contents
+/// on entry are unspecified; the body must overwrite what it reads).
+pub fn for_each_row_with_scratch<F>(
+    j_range: (usize, usize),
+    k_range: (usize, usize),
+    cells: usize,
+    scratch_len: usize,
+    body: F,
+) where
+    F: Fn(usize, usize, &mut [f64]) + Sync + Send,
+{
+    let (j0, j1) = j_range;
+    let (k0, k1) = k_range;
+    if j1 < j0 || k1 < k0 {
+        return;
+    }
+    let nj = j1 - j0 + 1;
+    let rows = nj * (k1 - k0 + 1);
+    let run = |scratch: &mut Vec<f64>, r: usize| body(j0 + r % nj, k0 + r / nj, scratch);
+    if cells >= PARALLEL_THRESHOLD {
+        (0..rows)
+            .into_par_iter()
+            .for_each_init(|| vec![0.0; scratch_len], run);
+    } else {
+        let mut scratch = vec![0.0; scratch_len];
+        (0..rows).for_each(|r| run(&mut scratch, r));
+    }
+}
+
 /// Maps every row to a partial value with `body(j, k)` and returns the partials in row order.
 pub fn map_rows<T, F>(
     j_range: (usize, usize),
@@ -100,6 +129,16 @@ impl SharedMut {
     #[inline(always)]
     pub unsafe fn get(self, index: usize) -> f64 {
         *self.0.add(index)
+    }
+
+    /// The `len` values from `start` as a mutable slice.
+    ///
+    /// # Safety
+    /// The range is in bounds, and no other task reads or writes it while the slice lives.
+    #[inline(always)]
+    #[allow(clippy::mut_from_ref)]
+    pub unsafe fn row<'a>(self, start: usize, len: usize) -> &'a mut [f64] {
+        std::slice::from_raw_parts_mut(self.0.add(start), len)
     }
 
     /// Writes the value at `index`.

@@ -25,7 +25,7 @@ use super::hierarchy::coarsening_sequence;
 use super::multigrid::MultigridOperator;
 use super::transfer::{AxisTransfer, Taps};
 use crate::grid::{wrap_periodic, Centring, Field, Layout};
-use crate::parallel::{for_each_row, max_rows, sum_rows, SharedMut};
+use crate::parallel::{for_each_row, for_each_row_with_scratch, max_rows, sum_rows, SharedMut};
 
 /// The wall source of a no-slip row is `WALL_SOURCE_FACTOR * wall_value / h²`.
 pub const WALL_SOURCE_FACTOR: f64 = 8.0 / 3.0;
@@ -192,31 +192,24 @@ impl StencilOperator {
                     c * az.plus[k],
                 ]
             };
-            // SAFETY: cell n has `colour`; its neighbours have the other colour (periodic axes
-            // have even counts or one cell), and only `colour` cells are written now.
-            let update = |n: usize, c: &[f64; 7]| unsafe {
-                let value = c[0] * b.data[n]
-                    + c[1] * xs.get(n - sx)
-                    + c[2] * xs.get(n + sx)
-                    + c[3] * xs.get(n - sy)
-                    + c[4] * xs.get(n + sy)
-                    + c[5] * xs.get(n - sz)
-                    + c[6] * xs.get(n + sz);
-                xs.set(n, value);
-            };
+            let strides = [sx, sy, sz];
+            // SAFETY (for every `relax` below): cell n has `colour`; its neighbours have the other
+            // colour (periodic axes have even counts or one cell), and only `colour` cells are
+            // written now.
             let parity = |i: usize| (i + j + k) % 2 == colour;
             if parity(lo) {
-                update(row + lo, &coefficients(lo));
+                unsafe { relax(xs, &b.data, row + lo, &coefficients(lo), strides) };
             }
             if hi > lo + 1 {
                 let interior = coefficients(lo + 1);
-                let first = if parity(lo + 1) { lo + 1 } else { lo + 2 };
-                for i in (first..hi).step_by(2) {
-                    update(row + i, &interior);
+                let mut n = row + if parity(lo + 1) { lo + 1 } else { lo + 2 };
+                while n < row + hi {
+                    unsafe { relax(xs, &b.data, n, &interior, strides) };
+                    n += 2;
                 }
             }
             if hi > lo && parity(hi) {
-                update(row + hi, &coefficients(hi));
+                unsafe { relax(xs, &b.data, row + hi, &coefficients(hi), strides) };
             }
         });
         wrap_periodic(x, &lv.ghosts);
@@ -237,35 +230,44 @@ impl StencilOperator {
     }
 }
 
-/// The source rows (offset of padded i = 0, weight) of one target row: the tensor product of
-/// the y and z taps, at most 3 × 3.
-fn row_pairs(source: &Field, ty: &Taps, tz: &Taps) -> ([(usize, f64); 9], usize) {
-    let mut pairs = [(0usize, 0.0f64); 9];
-    let mut len = 0;
-    for c in 0..tz.len {
-        for b in 0..ty.len {
-            pairs[len] = (
-                source.index(0, ty.index[b], tz.index[c]),
-                ty.weight[b] * tz.weight[c],
-            );
-            len += 1;
-        }
-    }
-    (pairs, len)
+/// One Gauss–Seidel update $x_n = c_0 b_n + \sum_m c_m x_m$ with the scaled coefficients `c`.
+///
+/// # Safety
+/// `n ± strides` are in bounds, and no other task writes `n` or its neighbours now.
+#[inline(always)]
+unsafe fn relax(x: SharedMut, b: &[f64], n: usize, c: &[f64; 7], [sx, sy, sz]: [usize; 3]) {
+    let value = c[0] * b[n]
+        + c[1] * x.get(n - sx)
+        + c[2] * x.get(n + sx)
+        + c[3] * x.get(n - sy)
+        + c[4] * x.get(n + sy)
+        + c[5] * x.get(n - sz)
+        + c[6] * x.get(n + sz);
+    x.set(n, value);
 }
 
-/// $\sum_\text{rows} w_\text{row} \sum_a w_a\, s[\text{row} + i_a]$.
-#[inline(always)]
-fn gather(source: &[f64], rows: &([(usize, f64); 9], usize), tx: &Taps) -> f64 {
-    let mut sum = 0.0;
-    for &(offset, weight) in &rows.0[..rows.1] {
-        let mut along = 0.0;
-        for a in 0..tx.len {
-            along += tx.weight[a] * source[offset + tx.index[a]];
+/// The y–z part of a tensor-product transfer: `line[i] = Σ_{b,c} w_b w_c source[i, j_b, k_c]`
+/// over the whole padded x extent of `source`.
+fn weighted_line(source: &Field, ty: &Taps, tz: &Taps, line: &mut [f64]) {
+    line.fill(0.0);
+    let n = source.dims[0];
+    for c in 0..tz.len {
+        for b in 0..ty.len {
+            let weight = ty.weight[b] * tz.weight[c];
+            let start = source.index(0, ty.index[b], tz.index[c]);
+            for (l, s) in line.iter_mut().zip(&source.data[start..start + n]) {
+                *l += weight * s;
+            }
         }
-        sum += weight * along;
     }
-    sum
+}
+
+/// The x part: $\sum_a w_a\, \text{line}[i_a]$.
+#[inline(always)]
+fn apply_taps(line: &[f64], taps: &Taps) -> f64 {
+    (0..taps.len)
+        .map(|a| taps.weight[a] * line[taps.index[a]])
+        .sum()
 }
 
 impl MultigridOperator for StencilOperator {
@@ -284,6 +286,7 @@ impl MultigridOperator for StencilOperator {
         let (lo, hi) = layout.range[0];
         let [ax, ay, az] = &lv.axes;
         let (sx, sy, sz) = (x.stride(0), x.stride(1), x.stride(2));
+        debug_assert_eq!(sx, 1);
         let (sigma, kappa) = (self.sigma, self.kappa);
         let rs = SharedMut::new(&mut r.data);
         let x = &*x;
@@ -294,24 +297,57 @@ impl MultigridOperator for StencilOperator {
             |j, k| {
                 let row = x.index(0, j, k);
                 let cyz = ay.centre[j] + az.centre[k];
-                let (my, py, mz, pz) = (ay.minus[j], ay.plus[j], az.minus[k], az.plus[k]);
-                let mut max = 0.0f64;
-                for i in lo..=hi {
-                    let n = row + i;
-                    let d = &x.data;
-                    let laplacian = ax.minus[i] * d[n - sx]
-                        + ax.plus[i] * d[n + sx]
-                        + my * d[n - sy]
-                        + py * d[n + sy]
-                        + mz * d[n - sz]
-                        + pz * d[n + sz]
-                        + (ax.centre[i] + cyz) * d[n];
-                    let value = b.data[n] - (sigma * d[n] - kappa * laplacian);
-                    // SAFETY: each row task writes only its own row of r.
-                    unsafe { rs.set(n, value) };
-                    max = max.max(value.abs());
+                let d = &x.data;
+                // r_n = b_n + Σ c_m x_m over the stencil; along x only the first and last unknowns
+                // have their own coefficients, the interior shares one set.
+                let coefficients = |i: usize| {
+                    [
+                        kappa * (ax.centre[i] + cyz) - sigma,
+                        kappa * ax.minus[i],
+                        kappa * ax.plus[i],
+                        kappa * ay.minus[j],
+                        kappa * ay.plus[j],
+                        kappa * az.minus[k],
+                        kappa * az.plus[k],
+                    ]
+                };
+                let at = |n: usize, c: &[f64; 7]| {
+                    b.data[n]
+                        + c[0] * d[n]
+                        + c[1] * d[n - sx]
+                        + c[2] * d[n + sx]
+                        + c[3] * d[n - sy]
+                        + c[4] * d[n + sy]
+                        + c[5] * d[n - sz]
+                        + c[6] * d[n + sz]
+                };
+                let (first, last) = (row + lo, row + hi);
+                // SAFETY: each row task writes only its own row of r.
+                let out = unsafe { rs.row(first, last + 1 - first) };
+                out[0] = at(first, &coefficients(lo));
+                if hi > lo + 1 {
+                    let c = coefficients(lo + 1);
+                    let (start, len) = (first + 1, hi - lo - 1);
+                    let slice = |offset: isize| &d[(start as isize + offset) as usize..][..len];
+                    let (centre, xm, xp) = (slice(0), slice(-1), slice(1));
+                    let (ym, yp) = (slice(-(sy as isize)), slice(sy as isize));
+                    let (zm, zp) = (slice(-(sz as isize)), slice(sz as isize));
+                    let rhs = &b.data[start..][..len];
+                    for (t, value) in out[1..=len].iter_mut().enumerate() {
+                        *value = rhs[t]
+                            + c[0] * centre[t]
+                            + c[1] * xm[t]
+                            + c[2] * xp[t]
+                            + c[3] * ym[t]
+                            + c[4] * yp[t]
+                            + c[5] * zm[t]
+                            + c[6] * zp[t];
+                    }
                 }
-                max
+                if hi > lo {
+                    out[hi - lo] = at(last, &coefficients(hi));
+                }
+                out.iter().fold(0.0f64, |m, v| m.max(v.abs()))
             },
         )
     }
@@ -342,16 +378,25 @@ impl MultigridOperator for StencilOperator {
         let layout = &self.levels[fine_level + 1].layout;
         let dims = coarse.dims;
         let cs = SharedMut::new(&mut coarse.data);
-        for_each_row(
+        let (lo, hi) = layout.range[0];
+        let line_len = fine.dims[0];
+        for_each_row_with_scratch(
             layout.rows_j(),
             layout.rows_k(),
             layout.unknowns(),
-            |j, k| {
-                let rows = row_pairs(fine, &transfer[1].restrict[j], &transfer[2].restrict[k]);
+            line_len,
+            |j, k, line| {
+                weighted_line(
+                    fine,
+                    &transfer[1].restrict[j],
+                    &transfer[2].restrict[k],
+                    line,
+                );
                 let row = dims[0] * (j + dims[1] * k);
-                for i in layout.range[0].0..=layout.range[0].1 {
-                    // SAFETY: each row task writes only its own row.
-                    unsafe { cs.set(row + i, gather(&fine.data, &rows, &transfer[0].restrict[i])) };
+                // SAFETY: each row task writes only its own row.
+                let out = unsafe { cs.row(row + lo, hi + 1 - lo) };
+                for (value, taps) in out.iter_mut().zip(&transfer[0].restrict[lo..=hi]) {
+                    *value = apply_taps(line, taps);
                 }
             },
         );
@@ -365,18 +410,25 @@ impl MultigridOperator for StencilOperator {
         let layout = &self.levels[fine_level].layout;
         let dims = fine.dims;
         let fs = SharedMut::new(&mut fine.data);
-        for_each_row(
+        let (lo, hi) = layout.range[0];
+        let line_len = coarse.dims[0];
+        for_each_row_with_scratch(
             layout.rows_j(),
             layout.rows_k(),
             layout.unknowns(),
-            |j, k| {
-                let rows = row_pairs(coarse, &transfer[1].prolong[j], &transfer[2].prolong[k]);
+            line_len,
+            |j, k, line| {
+                weighted_line(
+                    coarse,
+                    &transfer[1].prolong[j],
+                    &transfer[2].prolong[k],
+                    line,
+                );
                 let row = dims[0] * (j + dims[1] * k);
-                for i in layout.range[0].0..=layout.range[0].1 {
-                    let n = row + i;
-                    let correction = gather(&coarse.data, &rows, &transfer[0].prolong[i]);
-                    // SAFETY: each row task reads and writes only its own row of `fine`.
-                    unsafe { fs.set(n, fs.get(n) + correction) };
+                // SAFETY: each row task reads and writes only its own row of `fine`.
+                let out = unsafe { fs.row(row + lo, hi + 1 - lo) };
+                for (value, taps) in out.iter_mut().zip(&transfer[0].prolong[lo..=hi]) {
+                    *value += apply_taps(line, taps);
                 }
             },
         );

@@ -11,19 +11,40 @@ use rayon::prelude::*;
 /// the work on the coarse multigrid levels.
 pub const PARALLEL_THRESHOLD: usize = 16_384;
 
+/// The rows `j_range × k_range` (inclusive ranges), numbered `r = (j - j0) + nj (k - k0)`.
+#[derive(Clone, Copy)]
+struct Rows {
+    j0: usize,
+    k0: usize,
+    nj: usize,
+    count: usize,
+}
+
+impl Rows {
+    fn new((j0, j1): (usize, usize), (k0, k1): (usize, usize)) -> Self {
+        let empty = j1 < j0 || k1 < k0;
+        let nj = if empty { 1 } else { j1 - j0 + 1 };
+        let count = if empty { 0 } else { nj * (k1 - k0 + 1) };
+        Rows { j0, k0, nj, count }
+    }
+
+    #[inline(always)]
+    fn at(self, r: usize) -> (usize, usize) {
+        (self.j0 + r % self.nj, self.k0 + r / self.nj)
+    }
+}
+
 /// Calls `body(j, k)` for every row in `j_range × k_range`, in parallel when `cells` is large.
 pub fn for_each_row<F>(j_range: (usize, usize), k_range: (usize, usize), cells: usize, body: F)
 where
     F: Fn(usize, usize) + Sync + Send,
 {
-    let (j0, j1) = j_range;
-    let (k0, k1) = k_range;
-    if j1 < j0 || k1 < k0 {
-        return;
-    }
-    let nj = j1 - j0 + 1;
-    let rows = nj * (k1 - k0 + 1);
-    let run = |r: usize| body(j0 + r % nj, k0 + r / nj);
+    let rows = Rows::new(j_range, k_range);
+    let run = |r: usize| {
+        let (j, k) = rows.at(r);
+        body(j, k)
+    };
+    let rows = rows.count;
     if cells >= PARALLEL_THRESHOLD {
         (0..rows).into_par_iter().for_each(run);
     } else {
@@ -42,14 +63,12 @@ pub fn for_each_row_with_scratch<F>(
 ) where
     F: Fn(usize, usize, &mut [f64]) + Sync + Send,
 {
-    let (j0, j1) = j_range;
-    let (k0, k1) = k_range;
-    if j1 < j0 || k1 < k0 {
-        return;
-    }
-    let nj = j1 - j0 + 1;
-    let rows = nj * (k1 - k0 + 1);
-    let run = |scratch: &mut Vec<f64>, r: usize| body(j0 + r % nj, k0 + r / nj, scratch);
+    let rows = Rows::new(j_range, k_range);
+    let run = |scratch: &mut Vec<f64>, r: usize| {
+        let (j, k) = rows.at(r);
+        body(j, k, scratch)
+    };
+    let rows = rows.count;
     if cells >= PARALLEL_THRESHOLD {
         (0..rows)
             .into_par_iter()
@@ -71,14 +90,12 @@ where
     T: Send,
     F: Fn(usize, usize) -> T + Sync + Send,
 {
-    let (j0, j1) = j_range;
-    let (k0, k1) = k_range;
-    if j1 < j0 || k1 < k0 {
-        return Vec::new();
-    }
-    let nj = j1 - j0 + 1;
-    let rows = nj * (k1 - k0 + 1);
-    let run = |r: usize| body(j0 + r % nj, k0 + r / nj);
+    let rows = Rows::new(j_range, k_range);
+    let run = |r: usize| {
+        let (j, k) = rows.at(r);
+        body(j, k)
+    };
+    let rows = rows.count;
     if cells >= PARALLEL_THRESHOLD {
         (0..rows).into_par_iter().map(run).collect()
     } else {

@@ -74,6 +74,22 @@ impl FluidState {
     }
 }
 
+impl FluidState {
+    /// $\max_c \max |u_c^{n+1} - u_c^n|$ over the last step [m/s] (zero before the first).
+    pub fn max_change(&self) -> f64 {
+        self.velocity
+            .iter()
+            .zip(&self.previous_velocity)
+            .map(|(now, before)| {
+                now.data
+                    .iter()
+                    .zip(&before.data)
+                    .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()))
+            })
+            .fold(0.0, f64::max)
+    }
+}
+
 /// The BDF2 / extrapolation coefficients of one step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Bdf2 {

@@ -72,7 +72,6 @@ fn io_error(path: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
 struct LastGood {
     velocity: [Field; 3],
     pressure: Field,
-    time: f64,
     step: u64,
 }
 
@@ -91,18 +90,11 @@ pub fn run_case(
     let mut solver = FluidSolver::new(grid.clone(), case.fluid, case.solver);
     let mut state = FluidState::at_rest(&grid);
     let mut snapshots = Snapshots::new(out);
-    let mut series = TimeSeries::new(out.join("timeseries.csv"));
+    let series_path = out.join("timeseries.csv");
+    let mut series = TimeSeries::new(series_path.clone());
     let fields_dir = out.join("fields");
-    let snapshot_name = |step: u64| format!("step_{step:08}");
     snapshots
-        .write(
-            &grid,
-            &state.velocity,
-            &state.pressure,
-            0.0,
-            &snapshot_name(0),
-            true,
-        )
+        .write_state(&grid, &state)
         .map_err(io_error(&fields_dir))?;
     let limits = HealthLimits {
         max_cfl: case.health.max_cfl,
@@ -111,7 +103,6 @@ pub fn run_case(
     let mut last_good = LastGood {
         velocity: state.velocity.clone(),
         pressure: state.pressure.clone(),
-        time: 0.0,
         step: 0,
     };
     let interval = case.output.fields_interval;
@@ -158,7 +149,7 @@ pub fn run_case(
         let steady = case
             .time
             .steady_tolerance
-            .map(|tol| max_change(&state) / dt <= tol)
+            .map(|tol| state.max_change() / dt <= tol)
             .unwrap_or(false);
         let health_due = state.step % case.health.every == 0;
         let series_due = state.step % case.output.series_every == 0;
@@ -168,9 +159,7 @@ pub fn run_case(
                 write_fields(&saved, &grid, &last_good.velocity, &last_good.pressure)
                     .map_err(io_error(&saved))?;
                 series.push(row(&solver, &state, &stats, started));
-                series
-                    .flush()
-                    .map_err(io_error(&out.join("timeseries.csv")))?;
+                series.flush().map_err(io_error(&series_path))?;
                 return Err(RunError::Diverged {
                     step: state.step,
                     time: state.time,
@@ -181,31 +170,19 @@ pub fn run_case(
             }
             last_good.velocity.clone_from(&state.velocity);
             last_good.pressure.clone_from(&state.pressure);
-            last_good.time = state.time;
             last_good.step = state.step;
         }
         if series_due || steady {
             series.push(row(&solver, &state, &stats, started));
             if series.rows().len() % 200 == 0 {
-                series
-                    .flush()
-                    .map_err(io_error(&out.join("timeseries.csv")))?;
+                series.flush().map_err(io_error(&series_path))?;
             }
         }
         if state.time >= next_snapshot * (1.0 - 1e-12) {
             snapshots
-                .write(
-                    &grid,
-                    &state.velocity,
-                    &state.pressure,
-                    state.time,
-                    &snapshot_name(state.step),
-                    true,
-                )
+                .write_state(&grid, &state)
                 .map_err(io_error(&fields_dir))?;
-            series
-                .flush()
-                .map_err(io_error(&out.join("timeseries.csv")))?;
+            series.flush().map_err(io_error(&series_path))?;
             while next_snapshot <= state.time * (1.0 + 1e-12) {
                 next_snapshot += interval;
             }
@@ -221,18 +198,10 @@ pub fn run_case(
             break StopReason::Steady;
         }
     };
-    let last_snapshot = snapshots.write(
-        &grid,
-        &state.velocity,
-        &state.pressure,
-        state.time,
-        &snapshot_name(state.step),
-        true,
-    );
-    last_snapshot.map_err(io_error(&fields_dir))?;
-    series
-        .flush()
-        .map_err(io_error(&out.join("timeseries.csv")))?;
+    snapshots
+        .write_state(&grid, &state)
+        .map_err(io_error(&fields_dir))?;
+    series.flush().map_err(io_error(&series_path))?;
     Ok(RunReport {
         steps: state.step,
         time: state.time,
@@ -241,21 +210,6 @@ pub fn run_case(
         last: series.rows().last().copied(),
         out: out.to_path_buf(),
     })
-}
-
-/// $\max_c \max |u_c^{n+1} - u_c^n|$ over all stored values.
-fn max_change(state: &FluidState) -> f64 {
-    state
-        .velocity
-        .iter()
-        .zip(&state.previous_velocity)
-        .map(|(now, before)| {
-            now.data
-                .iter()
-                .zip(&before.data)
-                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()))
-        })
-        .fold(0.0, f64::max)
 }
 
 fn row(solver: &FluidSolver, state: &FluidState, stats: &StepStats, started: Instant) -> SeriesRow {

@@ -1,16 +1,17 @@
 //! Field snapshots: cell-centred velocity $\bar u_c = \tfrac12(u_c|_- + u_c|_+)$, pressure and
 //! divergence, as a VTK rectilinear grid, and the `.pvd` index of all snapshots.
 
-use crate::fluid::divergence_field;
+use crate::fluid::{divergence_field, FluidState};
 use crate::grid::{Field, Grid};
 use crate::io::{write_pvd, write_rectilinear, CellArray};
 use std::path::{Path, PathBuf};
 
-/// The snapshots of one run.
+/// The snapshots of one run: `fields/step_NNNNNNNN.vtr`, indexed by `fields.pvd`.
 #[derive(Debug, Clone)]
 pub struct Snapshots {
     folder: PathBuf,
     entries: Vec<(f64, String)>,
+    last_step: Option<u64>,
 }
 
 impl Snapshots {
@@ -18,27 +19,25 @@ impl Snapshots {
         Snapshots {
             folder: folder.to_path_buf(),
             entries: Vec::new(),
+            last_step: None,
         }
     }
 
-    /// Writes `fields/<name>.vtr` and, when `indexed`, adds it to `fields.pvd`.
-    pub fn write(
-        &mut self,
-        grid: &Grid,
-        velocity: &[Field; 3],
-        pressure: &Field,
-        time: f64,
-        name: &str,
-        indexed: bool,
-    ) -> std::io::Result<PathBuf> {
-        let relative = format!("fields/{name}.vtr");
-        let path = self.folder.join(&relative);
-        write_fields(&path, grid, velocity, pressure)?;
-        if indexed {
-            self.entries.push((time, relative));
-            write_pvd(&self.folder.join("fields.pvd"), &self.entries)?;
+    /// Writes the state's fields and rewrites the index, unless this step is already written.
+    pub fn write_state(&mut self, grid: &Grid, state: &FluidState) -> std::io::Result<()> {
+        if self.last_step == Some(state.step) {
+            return Ok(());
         }
-        Ok(path)
+        let relative = format!("fields/step_{:08}.vtr", state.step);
+        write_fields(
+            &self.folder.join(&relative),
+            grid,
+            &state.velocity,
+            &state.pressure,
+        )?;
+        self.entries.push((state.time, relative));
+        self.last_step = Some(state.step);
+        write_pvd(&self.folder.join("fields.pvd"), &self.entries)
     }
 }
 

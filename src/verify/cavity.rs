@@ -91,19 +91,8 @@ pub fn cavity_deviation(
             None,
         )
         .expect("the lid bounds the step");
-        let before = state.velocity.clone();
         solver.step(&mut state, dt);
-        let rate = (0..2)
-            .map(|c| {
-                before[c]
-                    .data
-                    .iter()
-                    .zip(&state.velocity[c].data)
-                    .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()))
-            })
-            .fold(0.0, f64::max)
-            / dt;
-        if rate <= 1e-5 {
+        if state.max_change() / dt <= 1e-5 {
             break;
         }
     }

@@ -34,14 +34,8 @@ pub fn poiseuille_error(cells_across: usize) -> (f64, u64) {
     let dt = 0.05 * height * height / nu;
     let u_max = force * height * height / (8.0 * nu);
     loop {
-        let before = state.velocity[0].clone();
         solver.step(&mut state, dt);
-        let change = before
-            .data
-            .iter()
-            .zip(&state.velocity[0].data)
-            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
-        if change < 1e-14 * u_max || state.step > 5000 {
+        if state.max_change() < 1e-14 * u_max || state.step > 5000 {
             break;
         }
     }

@@ -35,6 +35,22 @@ fn poiseuille_profile() {
     check(outcome);
 }
 
+/// Plane Couette flow (moving no-slip wall): linear profile within 0.1 % at 16 cells across.
+#[test]
+fn couette_profile() {
+    let outcome = verify::couette_profile();
+    assert!(outcome.measured <= 1e-3);
+    check(outcome);
+}
+
+/// Half channel with a free-slip plane: parabola within 0.1 % at 16 cells across.
+#[test]
+fn free_slip_half_channel() {
+    let outcome = verify::free_slip_half_channel();
+    assert!(outcome.measured <= 1e-3);
+    check(outcome);
+}
+
 /// Multigrid on a 64³ periodic Poisson problem, random rhs: reduction ≤ 0.15 per V-cycle.
 #[test]
 fn multigrid_periodic_64() {

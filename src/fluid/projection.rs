@@ -80,6 +80,10 @@ impl Projection {
         alpha0: f64,
         density: f64,
     ) -> SolveStats {
+        // The divergence reads one face beyond the unknowns along each periodic axis.
+        for (c, field) in velocity.iter_mut().enumerate() {
+            wrap_periodic(field, &grid.face_layout(c));
+        }
         divergence_field(grid, velocity, &mut self.predicted_divergence);
         // -∇²φ = -(α0 ρ / Δt) ∇·u*
         let scale = -alpha0 * density / dt;

@@ -3,13 +3,13 @@
 //! tests in `tests/` call the same functions and assert the same criteria.
 
 mod cavity;
+mod channel;
 mod multigrid;
-mod poiseuille;
 mod taylor_green;
 
 pub use cavity::{ghia_re1000_centreline, ghia_re100_centreline, GHIA_RE1000_U, GHIA_RE100_U};
+pub use channel::{couette_profile, free_slip_half_channel, poiseuille_profile};
 pub use multigrid::{multigrid_neumann_64, multigrid_periodic_64, projection_divergence};
-pub use poiseuille::poiseuille_profile;
 pub use taylor_green::{taylor_green_spatial_order, taylor_green_temporal_order};
 
 use serde::Serialize;
@@ -84,6 +84,18 @@ pub fn registry() -> Vec<Case> {
             quick: true,
             summary: "plane Poiseuille flow, 16 cells across, max error vs parabola (≤ 0.1 %)",
             run: poiseuille_profile,
+        },
+        Case {
+            name: "couette_profile",
+            quick: true,
+            summary: "plane Couette flow, 16 cells across, max error vs linear profile (≤ 0.1 %)",
+            run: couette_profile,
+        },
+        Case {
+            name: "free_slip_half_channel",
+            quick: true,
+            summary: "half channel with a free-slip plane, max error vs parabola (≤ 0.1 %)",
+            run: free_slip_half_channel,
         },
         Case {
             name: "ghia_re100_centreline",

@@ -39,16 +39,3 @@ pub enum CaseError {
         value: String,
     },
 }
-
-impl CaseError {
-    /// The offending key (dotted path), where there is one.
-    pub fn key(&self) -> Option<&str> {
-        match self {
-            CaseError::UnknownKey { key, .. }
-            | CaseError::Missing { key, .. }
-            | CaseError::Type { key, .. }
-            | CaseError::Invalid { key, .. } => Some(key),
-            _ => None,
-        }
-    }
-}

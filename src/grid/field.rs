@@ -52,9 +52,4 @@ impl Field {
     pub fn bytes(&self) -> usize {
         self.data.len() * std::mem::size_of::<f64>()
     }
-
-    /// Whether every value (ghosts included) is finite.
-    pub fn is_finite(&self) -> bool {
-        self.data.iter().all(|x| x.is_finite())
-    }
 }

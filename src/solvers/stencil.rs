@@ -157,13 +157,6 @@ impl StencilOperator {
         &self.levels[0].layout
     }
 
-    /// Writes $y = A x$ on the finest level's unknowns (refreshing `x`'s periodic ghosts).
-    pub fn apply(&self, x: &mut Field, y: &mut Field) {
-        let zero = Field::zeros(self.levels[0].layout.cells);
-        self.residual(0, x, &zero, y);
-        y.data.iter_mut().for_each(|v| *v = -*v);
-    }
-
     /// One red-black half-sweep of `colour` on `level`.
     fn half_sweep(&self, level: usize, x: &mut Field, b: &Field, colour: usize) {
         let lv = &self.levels[level];

@@ -39,17 +39,8 @@ pub fn for_each_row<F>(j_range: (usize, usize), k_range: (usize, usize), cells: 
 where
     F: Fn(usize, usize) + Sync + Send,
 {
-    let rows = Rows::new(j_range, k_range);
-    let run = |r: usize| {
-        let (j, k) = rows.at(r);
-        body(j, k)
-    };
-    let rows = rows.count;
-    if cells >= PARALLEL_THRESHOLD {
-        (0..rows).into_par_iter().for_each(run);
-    } else {
-        (0..rows).for_each(run);
-    }
+    // A vector of `()` does not allocate.
+    map_rows(j_range, k_range, cells, body);
 }
 
 /// Like [`for_each_row`], with a scratch buffer of `scratch_len` values per task (its contents

@@ -208,6 +208,14 @@ impl StencilOperator {
         wrap_periodic(x, &lv.ghosts);
     }
 
+    /// The transfers from `fine_level` to the next coarser level.
+    fn transfer(&self, fine_level: usize) -> &[AxisTransfer; 3] {
+        self.levels[fine_level]
+            .to_coarser
+            .as_ref()
+            .expect("a coarser level")
+    }
+
     fn sum_over_unknowns(&self, level: usize, field: &Field) -> f64 {
         let layout = &self.levels[level].layout;
         let (lo, hi) = layout.range[0];
@@ -237,6 +245,40 @@ unsafe fn relax(x: SharedMut, b: &[f64], n: usize, c: &[f64; 7], [sx, sy, sz]: [
         + c[5] * x.get(n - sz)
         + c[6] * x.get(n + sz);
     x.set(n, value);
+}
+
+/// `target = T source` (or `target += T source` when `add`) on the unknowns of `layout`, for the
+/// tensor-product transfer whose per-axis taps (by target index) are `taps`.
+fn apply_transfer(
+    source: &Field,
+    target: &mut Field,
+    layout: &Layout,
+    taps: [&Vec<Taps>; 3],
+    add: bool,
+) {
+    let dims = target.dims;
+    let ts = SharedMut::new(&mut target.data);
+    let (lo, hi) = layout.range[0];
+    for_each_row_with_scratch(
+        layout.rows_j(),
+        layout.rows_k(),
+        layout.unknowns(),
+        source.dims[0],
+        |j, k, line| {
+            weighted_line(source, &taps[1][j], &taps[2][k], line);
+            let row = dims[0] * (j + dims[1] * k);
+            // SAFETY: each row task reads and writes only its own row of `target`.
+            let out = unsafe { ts.row(row + lo, hi + 1 - lo) };
+            for (value, x_taps) in out.iter_mut().zip(&taps[0][lo..=hi]) {
+                let transferred = apply_taps(line, x_taps);
+                *value = if add {
+                    *value + transferred
+                } else {
+                    transferred
+                };
+            }
+        },
+    );
 }
 
 /// The y–z part of a tensor-product transfer: `line[i] = Σ_{b,c} w_b w_c source[i, j_b, k_c]`
@@ -364,67 +406,25 @@ impl MultigridOperator for StencilOperator {
     }
 
     fn restrict(&self, fine_level: usize, fine: &Field, coarse: &mut Field) {
-        let transfer = self.levels[fine_level]
-            .to_coarser
-            .as_ref()
-            .expect("a coarser level");
+        let transfer = self.transfer(fine_level);
         let layout = &self.levels[fine_level + 1].layout;
-        let dims = coarse.dims;
-        let cs = SharedMut::new(&mut coarse.data);
-        let (lo, hi) = layout.range[0];
-        let line_len = fine.dims[0];
-        for_each_row_with_scratch(
-            layout.rows_j(),
-            layout.rows_k(),
-            layout.unknowns(),
-            line_len,
-            |j, k, line| {
-                weighted_line(
-                    fine,
-                    &transfer[1].restrict[j],
-                    &transfer[2].restrict[k],
-                    line,
-                );
-                let row = dims[0] * (j + dims[1] * k);
-                // SAFETY: each row task writes only its own row.
-                let out = unsafe { cs.row(row + lo, hi + 1 - lo) };
-                for (value, taps) in out.iter_mut().zip(&transfer[0].restrict[lo..=hi]) {
-                    *value = apply_taps(line, taps);
-                }
-            },
-        );
+        let taps = [
+            &transfer[0].restrict,
+            &transfer[1].restrict,
+            &transfer[2].restrict,
+        ];
+        apply_transfer(fine, coarse, layout, taps, false);
     }
 
     fn prolong_add(&self, fine_level: usize, coarse: &Field, fine: &mut Field) {
-        let transfer = self.levels[fine_level]
-            .to_coarser
-            .as_ref()
-            .expect("a coarser level");
+        let transfer = self.transfer(fine_level);
         let layout = &self.levels[fine_level].layout;
-        let dims = fine.dims;
-        let fs = SharedMut::new(&mut fine.data);
-        let (lo, hi) = layout.range[0];
-        let line_len = coarse.dims[0];
-        for_each_row_with_scratch(
-            layout.rows_j(),
-            layout.rows_k(),
-            layout.unknowns(),
-            line_len,
-            |j, k, line| {
-                weighted_line(
-                    coarse,
-                    &transfer[1].prolong[j],
-                    &transfer[2].prolong[k],
-                    line,
-                );
-                let row = dims[0] * (j + dims[1] * k);
-                // SAFETY: each row task reads and writes only its own row of `fine`.
-                let out = unsafe { fs.row(row + lo, hi + 1 - lo) };
-                for (value, taps) in out.iter_mut().zip(&transfer[0].prolong[lo..=hi]) {
-                    *value += apply_taps(line, taps);
-                }
-            },
-        );
+        let taps = [
+            &transfer[0].prolong,
+            &transfer[1].prolong,
+            &transfer[2].prolong,
+        ];
+        apply_transfer(coarse, fine, layout, taps, true);
         wrap_periodic(fine, &self.levels[fine_level].ghosts);
     }
 

@@ -115,3 +115,33 @@ fn the_bundled_example_is_a_valid_case() {
     let case = Case::load(std::path::Path::new(path)).unwrap();
     assert_eq!(case.grid.cells, [64, 64, 1]);
 }
+
+#[test]
+fn an_earlier_run_is_kept_unless_overwrite_is_given() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("cavity.toml"), SMALL_CAVITY).unwrap();
+    let first = settle(&["run", "cavity.toml", "--out", "run"], dir.path());
+    assert_eq!(first.status.code(), Some(0));
+    let series = std::fs::read(dir.path().join("run/timeseries.csv")).unwrap();
+
+    let again = settle(&["run", "cavity.toml", "--out", "run"], dir.path());
+    let stderr = String::from_utf8_lossy(&again.stderr);
+    assert_eq!(again.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("--overwrite"), "{stderr}");
+    assert_eq!(
+        std::fs::read(dir.path().join("run/timeseries.csv")).unwrap(),
+        series
+    );
+
+    std::fs::write(dir.path().join("run/notes.txt"), "mine").unwrap();
+    let replaced = settle(
+        &["run", "cavity.toml", "--out", "run", "--overwrite"],
+        dir.path(),
+    );
+    assert_eq!(replaced.status.code(), Some(0));
+    assert!(dir.path().join("run/fields.pvd").exists());
+    assert!(
+        dir.path().join("run/notes.txt").exists(),
+        "only the run's own files are replaced"
+    );
+}

@@ -2,14 +2,14 @@
 
 use super::{with_threads, Failure};
 use crate::config::Case;
-use crate::run::{run_case, RunError, StopReason};
+use crate::run::{prepare_output, run_case, RunError, StopReason};
 use clap::Args;
 use std::path::PathBuf;
 
 /// Run one simulation from a case file.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Examples:\n  settle run sweeps/examples/cavity.toml\n  settle run case.toml --out runs/case1 --threads 2\n\nThe run folder gets case.toml (resolved, every default filled in), timeseries.csv,\nfields/*.vtr and fields.pvd (open it in ParaView)."
+    after_help = "Examples:\n  settle run sweeps/examples/cavity.toml\n  settle run case.toml --out runs/case1 --threads 2\n  settle run case.toml --out runs/case1 --overwrite\n\nThe run folder gets case.toml (resolved, every default filled in), timeseries.csv,\nfields/*.vtr and fields.pvd (open it in ParaView)."
 )]
 pub struct RunArgs {
     /// The case file (TOML); see docs/CASE.md.
@@ -17,6 +17,9 @@ pub struct RunArgs {
     /// Output folder [default: runs/<case file stem>].
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Replace a run already in the output folder (its files only).
+    #[arg(long)]
+    pub overwrite: bool,
     /// Worker threads [default: all cores]. Results do not depend on it.
     #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
     pub threads: Option<u16>,
@@ -31,6 +34,10 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
             .map(|s| s.to_string_lossy().into_owned());
         PathBuf::from("runs").join(stem.unwrap_or_else(|| "case".into()))
     });
+    prepare_output(&out, args.overwrite).map_err(|e| match e {
+        RunError::Exists(_) => Failure::bad_input(e.to_string()),
+        other => Failure::failed(other.to_string()),
+    })?;
     eprintln!(
         "settle run {}: {} cells → {}",
         args.case.display(),

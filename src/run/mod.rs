@@ -46,6 +46,8 @@ pub struct RunReport {
 pub enum RunError {
     #[error(transparent)]
     Case(#[from] CaseError),
+    #[error("{0} already holds a run (case.toml); choose another --out, or pass --overwrite to replace it")]
+    Exists(PathBuf),
     #[error("cannot write {path}: {source}")]
     Io {
         path: PathBuf,
@@ -66,6 +68,32 @@ fn io_error(path: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
         path: path.to_path_buf(),
         source,
     }
+}
+
+/// The files a run writes in its folder.
+const RUN_FILES: [&str; 4] = ["case.toml", "timeseries.csv", "fields.pvd", "fields"];
+
+/// Makes `out` ready for a new run. A folder that already holds a run is an error, unless
+/// `overwrite`, in which case that run's files (and only those) are removed first.
+pub fn prepare_output(out: &Path, overwrite: bool) -> Result<(), RunError> {
+    if !out.join("case.toml").exists() {
+        return Ok(());
+    }
+    if !overwrite {
+        return Err(RunError::Exists(out.to_path_buf()));
+    }
+    for name in RUN_FILES {
+        let path = out.join(name);
+        let removed = if path.is_dir() {
+            std::fs::remove_dir_all(&path)
+        } else if path.exists() {
+            std::fs::remove_file(&path)
+        } else {
+            Ok(())
+        };
+        removed.map_err(io_error(&path))?;
+    }
+    Ok(())
 }
 
 /// The last healthy state, kept in memory for the divergence report.

@@ -70,6 +70,9 @@ fn io_error(path: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
     }
 }
 
+/// A progress line at least this often [s of wall time], and at every snapshot.
+const PROGRESS_SECONDS: f64 = 10.0;
+
 /// The files a run writes in its folder.
 const RUN_FILES: [&str; 4] = ["case.toml", "timeseries.csv", "fields.pvd", "fields"];
 
@@ -140,6 +143,7 @@ pub fn run_case(
         f64::INFINITY
     };
     let mut warned_unconverged = false;
+    let mut last_progress = Instant::now();
 
     let reason = loop {
         match case.time.stop {
@@ -206,7 +210,8 @@ pub fn run_case(
                 series.flush().map_err(io_error(&series_path))?;
             }
         }
-        if state.time >= next_snapshot * (1.0 - 1e-12) {
+        let snapshot_due = state.time >= next_snapshot * (1.0 - 1e-12);
+        if snapshot_due {
             snapshots
                 .write_state(&grid, &state)
                 .map_err(io_error(&fields_dir))?;
@@ -214,6 +219,9 @@ pub fn run_case(
             while next_snapshot <= state.time * (1.0 + 1e-12) {
                 next_snapshot += interval;
             }
+        }
+        if snapshot_due || last_progress.elapsed().as_secs_f64() >= PROGRESS_SECONDS {
+            last_progress = Instant::now();
             progress(&format!(
                 "step {:>8}  t = {:.6e} s  dt = {:.3e} s  KE = {:.6e} J",
                 state.step,

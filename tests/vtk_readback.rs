@@ -61,8 +61,7 @@ fn linear_field_round_trips_through_vtk() {
         for k in 0..grid.cells[2] + 2 {
             for j in 0..grid.cells[1] + 2 {
                 for i in 0..grid.cells[0] + 2 {
-                    let idx = [i, j, k];
-                    let face = grid.origin[c] + idx[c] as f64 * grid.spacing[c];
+                    let face = grid.face(c, [i, j, k][c]);
                     field.set(i, j, k, [0.0, 10.0, 100.0][c] + face);
                 }
             }
@@ -72,14 +71,8 @@ fn linear_field_round_trips_through_vtk() {
     for k in 1..=2 {
         for j in 1..=3 {
             for i in 1..=4 {
-                let centre =
-                    |a: usize, p: usize| grid.origin[a] + (p as f64 - 0.5) * grid.spacing[a];
-                pressure.set(
-                    i,
-                    j,
-                    k,
-                    centre(0, i) + 2.0 * centre(1, j) + 3.0 * centre(2, k),
-                );
+                let value = grid.centre(0, i) + 2.0 * grid.centre(1, j) + 3.0 * grid.centre(2, k);
+                pressure.set(i, j, k, value);
             }
         }
     }

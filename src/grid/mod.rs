@@ -26,8 +26,8 @@ pub const AXIS_NAMES: [&str; 3] = ["x", "y", "z"];
 
 /// A uniform Cartesian grid with a boundary condition on each of its six faces.
 ///
-/// The spacing is stored per axis so that a stretched grid can replace it later without changing
-/// the operators' interface.
+/// The spacing is stored per axis, and positions are asked of the grid (`face`, `centre`), so
+/// that a stretched grid can replace it later without changing its users.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Grid {
     /// Number of cells along x, y, z.
@@ -56,11 +56,19 @@ impl Grid {
         self.spacing.iter().product()
     }
 
+    /// Position along `axis` of the face (cell vertex) at padded index `i` [m].
+    pub fn face(&self, axis: usize, i: usize) -> f64 {
+        self.origin[axis] + i as f64 * self.spacing[axis]
+    }
+
+    /// Position along `axis` of the centre of the cell at padded index `i` [m].
+    pub fn centre(&self, axis: usize, i: usize) -> f64 {
+        self.origin[axis] + (i as f64 - 0.5) * self.spacing[axis]
+    }
+
     /// Physical coordinates of the cell vertices along `axis` (n + 1 values).
     pub fn vertex_coordinates(&self, axis: usize) -> Vec<f64> {
-        (0..=self.cells[axis])
-            .map(|i| self.origin[axis] + i as f64 * self.spacing[axis])
-            .collect()
+        (0..=self.cells[axis]).map(|i| self.face(axis, i)).collect()
     }
 
     /// Layout of the pressure (and every cell-centred scalar).

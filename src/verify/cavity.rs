@@ -100,7 +100,7 @@ pub fn cavity_deviation(
     let mut ys = vec![0.0];
     let mut us = vec![0.0];
     for j in 1..=n {
-        ys.push((j as f64 - 0.5) * h);
+        ys.push(grid.centre(1, j));
         us.push(state.velocity[0].at(n / 2, j, 1));
     }
     ys.push(1.0);

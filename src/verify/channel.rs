@@ -60,7 +60,7 @@ fn steady_error(channel: &Channel) -> (f64, u64) {
     }
     let mut error = 0.0f64;
     for j in 1..=CELLS_ACROSS {
-        let exact = (channel.exact)((j as f64 - 0.5) * h);
+        let exact = (channel.exact)(grid.centre(1, j));
         for i in 1..=4 {
             error = error.max((state.velocity[0].at(i, j, 1) - exact).abs() / channel.scale);
         }

@@ -28,14 +28,13 @@ fn grid(n: usize) -> Grid {
 
 /// Fills `u`, `v` at time `t` on their faces.
 fn exact_velocity(grid: &Grid, t: f64, velocity: &mut [Field; 3]) {
-    let h = grid.spacing[0];
     let f = (-2.0 * NU * t).exp();
     let n = grid.cells[0];
     for j in 1..=n {
         for i in 1..=n {
-            let (x_face, y_centre) = (i as f64 * h, (j as f64 - 0.5) * h);
+            let (x_face, y_centre) = (grid.face(0, i), grid.centre(1, j));
             velocity[0].set(i, j, 1, x_face.sin() * y_centre.cos() * f);
-            let (x_centre, y_face) = ((i as f64 - 0.5) * h, j as f64 * h);
+            let (x_centre, y_face) = (grid.centre(0, i), grid.face(1, j));
             velocity[1].set(i, j, 1, -x_centre.cos() * y_face.sin() * f);
         }
     }
@@ -56,10 +55,9 @@ fn run(n: usize, steps: usize) -> [Field; 3] {
     };
     let mut state = FluidState::at_rest(&grid);
     exact_velocity(&grid, 0.0, &mut state.velocity);
-    let h = grid.spacing[0];
     for j in 1..=n {
         for i in 1..=n {
-            let (x, y) = ((i as f64 - 0.5) * h, (j as f64 - 0.5) * h);
+            let (x, y) = (grid.centre(0, i), grid.centre(1, j));
             state
                 .pressure
                 .set(i, j, 1, 0.25 * ((2.0 * x).cos() + (2.0 * y).cos()));

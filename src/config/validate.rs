@@ -226,7 +226,20 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
         max_divergence,
     };
 
-    let acceleration = std::array::from_fn(|d| gravity[d] + body_force[d]);
+    let acceleration: [f64; 3] = std::array::from_fn(|d| gravity[d] + body_force[d]);
+    let moving_wall = grid
+        .boundaries
+        .iter()
+        .flatten()
+        .any(|b| b.velocity().iter().any(|&v| v != 0.0));
+    if let StepControl::Cfl { dt_max: None, .. } = time.step {
+        if !moving_wall && acceleration.iter().all(|&a| a == 0.0) {
+            return Err(ck.missing(
+                "time.dt_max",
+                "the fluid starts at rest with no body force and no moving wall, so the CFL condition does not bound the first step; give time.dt_max or a fixed time.dt",
+            ));
+        }
+    }
     Ok(Case {
         size,
         grid,

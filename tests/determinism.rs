@@ -2,7 +2,7 @@
 //! kernels to split) advanced 8 steps on 1 and on 2 threads gives bit-identical fields.
 
 use settle::config::Case;
-use settle::fluid::{cfl_time_step, FluidSolver, FluidState};
+use settle::fluid::{FluidSolver, FluidState};
 
 const CASE: &str = r#"
 [domain]
@@ -32,15 +32,7 @@ fn run_on(threads: usize) -> FluidState {
         let mut solver = FluidSolver::new(case.grid.clone(), case.fluid, case.solver);
         let mut state = FluidState::at_rest(&case.grid);
         for _ in 0..8 {
-            let dt = cfl_time_step(
-                &case.grid,
-                &state.velocity,
-                0.5,
-                [0.0; 3],
-                state.previous_dt,
-                None,
-            )
-            .unwrap();
+            let dt = solver.cfl_time_step(&state, 0.5, None).unwrap();
             solver.step(&mut state, dt);
         }
         state

@@ -6,7 +6,7 @@
 //! timed pressure solves, and bytes of storage per cell.
 
 use crate::config::Case;
-use crate::fluid::{cfl_time_step, FluidSolver, FluidState};
+use crate::fluid::{FluidSolver, FluidState};
 use crate::grid::Field;
 use serde::Serialize;
 use std::time::Instant;
@@ -68,15 +68,9 @@ pub fn bench_fluid(
     let mut solver = FluidSolver::new(grid.clone(), case.fluid, case.solver);
     let mut state = FluidState::at_rest(&grid);
     let mut advance = |state: &mut FluidState| {
-        let dt = cfl_time_step(
-            &grid,
-            &state.velocity,
-            0.5,
-            [0.0; 3],
-            state.previous_dt,
-            None,
-        )
-        .expect("the lid bounds the step");
+        let dt = solver
+            .cfl_time_step(state, 0.5, None)
+            .expect("the lid bounds the step");
         solver.step(state, dt)
     };
     for _ in 0..warmup {

@@ -11,7 +11,7 @@
 //! in time. Central advection with this extrapolation is weakly unstable without viscosity
 //! (growth $1 + O(C^4)$ per step), so high cell-Reynolds flows want $C \lesssim 0.5$.
 
-use super::{advection, Projection, Viscous};
+use super::{advection, cfl_time_step, Projection, Viscous};
 use crate::grid::{fill_velocity_ghosts, wrap_periodic, Field, Grid};
 use crate::parallel::{for_each_row, SharedMut};
 use crate::solvers::SolveStats;
@@ -169,6 +169,19 @@ impl FluidSolver {
             .map(Field::bytes)
             .sum();
         fields + self.viscous.bytes() + self.projection.bytes()
+    }
+
+    /// The CFL-limited step for `state` (see [`cfl_time_step`]), with this solver's body force;
+    /// `None` when nothing bounds it.
+    pub fn cfl_time_step(&self, state: &FluidState, cfl: f64, dt_max: Option<f64>) -> Option<f64> {
+        cfl_time_step(
+            &self.grid,
+            &state.velocity,
+            cfl,
+            self.properties.acceleration,
+            state.previous_dt,
+            dt_max,
+        )
     }
 
     /// Advances `state` by `dt`.

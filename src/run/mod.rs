@@ -15,7 +15,7 @@ pub use snapshot::{write_fields, Snapshots};
 
 use crate::config::{Case, CaseError, StepControl, StopControl};
 use crate::fluid::{
-    cfl_number, cfl_time_step, kinetic_energy, max_divergence, FluidSolver, FluidState, StepStats,
+    cfl_number, kinetic_energy, max_divergence, FluidSolver, FluidState, StepStats,
 };
 use crate::grid::Field;
 use crate::io::{write_atomic, SeriesRow, TimeSeries};
@@ -156,7 +156,7 @@ pub fn run_case(
         let mut dt = match case.time.step {
             StepControl::Fixed(dt) => dt,
             StepControl::Cfl { cfl, dt_max } => {
-                cfl_time_step(&grid, &state.velocity, cfl, case.fluid.acceleration, state.previous_dt, dt_max)
+                solver.cfl_time_step(&state, cfl, dt_max)
                     .ok_or_else(|| CaseError::Invalid {
                         file: case_path.display().to_string(),
                         key: "time.cfl".into(),

@@ -4,7 +4,7 @@
 //! ($\max|u^{n+1} - u^n| / \Delta t \le 10^{-5}\, U^2/L$) at CFL 0.5.
 
 use super::Outcome;
-use crate::fluid::{cfl_time_step, FluidProperties, FluidSolver, FluidState, SolverSettings};
+use crate::fluid::{FluidProperties, FluidSolver, FluidState, SolverSettings};
 use crate::grid::{Boundary, Grid};
 use std::time::Instant;
 
@@ -82,15 +82,9 @@ pub fn cavity_deviation(
     let mut solver = FluidSolver::new(grid.clone(), props, tolerances);
     let mut state = FluidState::at_rest(&grid);
     while state.time < t_max {
-        let dt = cfl_time_step(
-            &grid,
-            &state.velocity,
-            0.5,
-            [0.0; 3],
-            state.previous_dt,
-            None,
-        )
-        .expect("the lid bounds the step");
+        let dt = solver
+            .cfl_time_step(&state, 0.5, None)
+            .expect("the lid bounds the step");
         solver.step(&mut state, dt);
         if state.max_change() / dt <= 1e-5 {
             break;

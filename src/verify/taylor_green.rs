@@ -1,4 +1,4 @@
-//! Taylor–Green vortex, 2-D periodic $[0, 2\pi]^2$ (one periodic cell in z), reference
+//! Taylor–Green vortex, 2-D periodic $[0, 2\pi]^2$ (four periodic cells in z), reference
 //! `../shared/reference/VALIDATION.md` §5.3:
 //! $u = U \sin x \cos y\, F$, $v = -U \cos x \sin y\, F$,
 //! $p = \tfrac14 \rho U^2 (\cos 2x + \cos 2y) F^2$, $F = e^{-2\nu t}$ ($k = 1$).
@@ -14,12 +14,15 @@ use std::f64::consts::PI;
 use std::time::Instant;
 
 const NU: f64 = 0.1;
+/// Cells along the periodic z axis: the flow is 2-D, but z is resolved so that the 3-D code paths
+/// (w, z-fluxes, z-ghosts) are exercised and must leave the flow z-uniform.
+const DEPTH: usize = 4;
 const T_END: f64 = 1.0;
 
 fn grid(n: usize) -> Grid {
     let h = 2.0 * PI / n as f64;
     Grid {
-        cells: [n, n, 1],
+        cells: [n, n, DEPTH],
         spacing: [h, h, h],
         origin: [0.0; 3],
         boundaries: [[Boundary::Periodic; 2]; 3],
@@ -33,9 +36,13 @@ fn exact_velocity(grid: &Grid, t: f64, velocity: &mut [Field; 3]) {
     for j in 1..=n {
         for i in 1..=n {
             let (x_face, y_centre) = (grid.face(0, i), grid.centre(1, j));
-            velocity[0].set(i, j, 1, x_face.sin() * y_centre.cos() * f);
+            for k in 1..=DEPTH {
+                velocity[0].set(i, j, k, x_face.sin() * y_centre.cos() * f);
+            }
             let (x_centre, y_face) = (grid.centre(0, i), grid.face(1, j));
-            velocity[1].set(i, j, 1, -x_centre.cos() * y_face.sin() * f);
+            for k in 1..=DEPTH {
+                velocity[1].set(i, j, k, -x_centre.cos() * y_face.sin() * f);
+            }
         }
     }
 }
@@ -58,9 +65,10 @@ fn run(n: usize, steps: usize) -> [Field; 3] {
     for j in 1..=n {
         for i in 1..=n {
             let (x, y) = (grid.centre(0, i), grid.centre(1, j));
-            state
-                .pressure
-                .set(i, j, 1, 0.25 * ((2.0 * x).cos() + (2.0 * y).cos()));
+            for k in 1..=DEPTH {
+                let p = 0.25 * ((2.0 * x).cos() + (2.0 * y).cos());
+                state.pressure.set(i, j, k, p);
+            }
         }
     }
     let mut solver = FluidSolver::new(grid, props, tolerances);
@@ -77,7 +85,9 @@ fn max_difference(n: usize, a: &[Field; 3], b: &[Field; 3]) -> f64 {
     for c in 0..2 {
         for j in 1..=n {
             for i in 1..=n {
-                max = max.max((a[c].at(i, j, 1) - b[c].at(i, j, 1)).abs());
+                for k in 1..=DEPTH {
+                    max = max.max((a[c].at(i, j, k) - b[c].at(i, j, k)).abs());
+                }
             }
         }
     }
@@ -117,7 +127,7 @@ pub fn taylor_green_spatial_order() -> Outcome {
             // Δt = 0.25 h / U: CFL 0.5 in 2-D.
             let steps = (T_END / (0.25 * 2.0 * PI / n as f64)).ceil() as usize;
             let numerical = run(n, steps);
-            let mut exact: [Field; 3] = std::array::from_fn(|_| Field::zeros([n, n, 1]));
+            let mut exact: [Field; 3] = std::array::from_fn(|_| Field::zeros([n, n, DEPTH]));
             exact_velocity(&grid(n), T_END, &mut exact);
             max_difference(n, &numerical, &exact)
         })

@@ -10,7 +10,7 @@
 //! $r$, the tolerance is stated physically, $\max|\nabla\cdot u^{n+1}|\,\Delta t \le \epsilon$, and
 //! becomes $\max|r| \le \epsilon\, \alpha_0 \rho / \Delta t^2$.
 
-use crate::grid::{wrap_periodic, Centring, Field, Grid, Layout};
+use crate::grid::{wrap_periodic, Field, Grid};
 use crate::parallel::{for_each_row, SharedMut};
 use crate::solvers::{AxisBc, Multigrid, MultigridSettings, SolveStats, StencilOperator};
 
@@ -32,11 +32,7 @@ pub struct Projection {
 
 impl Projection {
     pub fn new(grid: &Grid, tolerance: f64, max_cycles: usize) -> Self {
-        let layout = Layout::new(
-            grid.cells,
-            [Centring::Cell; 3],
-            std::array::from_fn(|a| grid.is_periodic(a)),
-        );
+        let layout = grid.cell_layout();
         let bc = std::array::from_fn(|a| {
             if grid.is_periodic(a) {
                 [AxisBc::Periodic; 2]

@@ -9,6 +9,7 @@ pub mod grid;
 pub mod io;
 pub mod observe;
 pub mod parallel;
+pub mod rheology;
 pub mod run;
 pub mod solvers;
 pub mod verify;

@@ -85,7 +85,7 @@ pub fn bench_fluid(
         phases[0] += stats.seconds.explicit;
         phases[1] += stats.seconds.viscous;
         phases[2] += stats.seconds.projection;
-        viscous_cycles += stats.viscous.iter().map(|s| s.cycles).sum::<usize>();
+        viscous_cycles += stats.viscous.cycles;
         if stats.pressure.cycles > 0 && stats.pressure.initial_residual > 0.0 {
             log_reduction += (stats.pressure.final_residual / stats.pressure.initial_residual).ln();
         }

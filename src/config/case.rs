@@ -10,7 +10,7 @@ pub struct Case {
     /// Domain extent [m] as given; `grid.spacing` is derived from it.
     pub size: [f64; 3],
     pub grid: Grid,
-    /// Fluid density [kg/m³], viscosity [Pa s] and total body acceleration [m/s²].
+    /// Fluid density [kg/m³], rheology and total body acceleration [m/s²].
     pub fluid: FluidProperties,
     /// Gravitational acceleration [m/s²] (part of `fluid.acceleration`).
     pub gravity: [f64; 3],
@@ -109,9 +109,10 @@ impl Case {
             }),
             fluid: Some(RawFluid {
                 density: Some(self.fluid.density),
-                viscosity: Some(self.fluid.viscosity),
+                viscosity: self.fluid.rheology.constant_viscosity(),
                 gravity: Some(self.gravity),
                 body_force: Some(self.body_force),
+                rheology: super::rheology::raw_rheology(&self.fluid.rheology),
             }),
             time: Some(RawTime {
                 end_time,
@@ -125,6 +126,7 @@ impl Case {
                 divergence_tolerance: Some(self.solver.divergence_tolerance),
                 viscous_tolerance: Some(self.solver.viscous_tolerance),
                 max_cycles: Some(self.solver.max_cycles as i64),
+                max_iterations: Some(self.solver.max_iterations as i64),
             }),
             output: Some(RawOutput {
                 series_every: Some(self.output.series_every as i64),

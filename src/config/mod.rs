@@ -1,6 +1,6 @@
 //! Case files: TOML → raw serde schema (`raw`) → validated [`Case`] in SI units (`validate`).
 //!
-//! Every rule lives in `validate`; every error names the file, the key, the rule and the value
+//! Every rule lives in `validate` (the rheology table in `rheology`); every error names the file, the key, the rule and the value
 //! (`case.toml: fluid.viscosity must be > 0, got -1`). `Case::to_toml` writes the case back with
 //! every default filled in, and reading that file gives the same `Case`.
 
@@ -8,6 +8,7 @@ mod case;
 mod cell_counts;
 mod error;
 mod raw;
+mod rheology;
 mod validate;
 
 pub use case::{Case, HealthControl, OutputControl, StepControl, StopControl, TimeControl};

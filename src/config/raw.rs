@@ -58,6 +58,26 @@ pub struct RawFluid {
     pub viscosity: Option<f64>,
     pub gravity: Option<[f64; 3]>,
     pub body_force: Option<[f64; 3]>,
+    pub rheology: Option<RawRheology>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RawRheology {
+    pub model: Option<String>,
+    pub viscosity: Option<f64>,
+    pub yield_stress: Option<f64>,
+    pub plastic_viscosity: Option<f64>,
+    pub consistency: Option<f64>,
+    pub flow_index: Option<f64>,
+    pub minimum_shear_rate: Option<f64>,
+    pub zero_shear_viscosity: Option<f64>,
+    pub infinite_shear_viscosity: Option<f64>,
+    pub relaxation_time: Option<f64>,
+    pub regularisation: Option<String>,
+    pub exponent: Option<f64>,
+    pub plateau_viscosity: Option<f64>,
+    pub epsilon: Option<f64>,
 }
 
 #[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
@@ -77,6 +97,7 @@ pub struct RawSolver {
     pub divergence_tolerance: Option<f64>,
     pub viscous_tolerance: Option<f64>,
     pub max_cycles: Option<i64>,
+    pub max_iterations: Option<i64>,
 }
 
 #[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]

@@ -7,6 +7,7 @@ use super::raw::*;
 use super::CaseError;
 use crate::fluid::{FluidProperties, SolverSettings};
 use crate::grid::{Boundary, Grid, AXIS_NAMES};
+use crate::rheology::Rheology;
 
 /// Default advective CFL number.
 pub const DEFAULT_CFL: f64 = 0.5;
@@ -14,6 +15,8 @@ pub const DEFAULT_CFL: f64 = 0.5;
 pub const DEFAULT_DIVERGENCE_TOLERANCE: f64 = 1e-9;
 /// Default relative residual of the viscous solve.
 pub const DEFAULT_VISCOUS_TOLERANCE: f64 = 1e-8;
+/// Default most conjugate-gradient iterations of a coupled viscous solve.
+pub const DEFAULT_MAX_ITERATIONS: usize = 200;
 
 struct Checker<'a> {
     file: &'a str,
@@ -140,12 +143,25 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
             .density
             .ok_or_else(|| ck.missing("fluid.density", "kg/m³"))?,
     )?;
-    let viscosity = ck.positive(
-        "fluid.viscosity",
-        fluid
-            .viscosity
-            .ok_or_else(|| ck.missing("fluid.viscosity", "dynamic viscosity in Pa s"))?,
-    )?;
+    let rheology = match (&fluid.rheology, fluid.viscosity) {
+        (Some(_), Some(viscosity)) => {
+            return Err(ck.invalid(
+                "fluid.viscosity",
+                "be left out when a [fluid.rheology] table gives the constitutive law",
+                viscosity,
+            ))
+        }
+        (Some(table), None) => super::rheology::rheology(table, file)?,
+        (None, Some(viscosity)) => Rheology::Newtonian {
+            viscosity: ck.positive("fluid.viscosity", viscosity)?,
+        },
+        (None, None) => {
+            return Err(ck.missing(
+                "fluid.viscosity",
+                "dynamic viscosity in Pa s, or a [fluid.rheology] table",
+            ))
+        }
+    };
     let gravity = ck.finite3("fluid.gravity", fluid.gravity.unwrap_or([0.0; 3]))?;
     let body_force = ck.finite3("fluid.body_force", fluid.body_force.unwrap_or([0.0; 3]))?;
 
@@ -166,6 +182,13 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
                 .unwrap_or(DEFAULT_VISCOUS_TOLERANCE),
         )?,
         max_cycles: ck.count("solver.max_cycles", solver_raw.max_cycles.unwrap_or(50), 1)? as usize,
+        max_iterations: ck.count(
+            "solver.max_iterations",
+            solver_raw
+                .max_iterations
+                .unwrap_or(DEFAULT_MAX_ITERATIONS as i64),
+            1,
+        )? as usize,
     };
 
     let output_raw = raw.output.clone().unwrap_or_default();
@@ -245,7 +268,7 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
         grid,
         fluid: FluidProperties {
             density,
-            viscosity,
+            rheology,
             acceleration,
         },
         gravity,

@@ -1,29 +1,34 @@
 //! One time step of the fluid (SBDF2 with incremental rotational projection):
 //!
 //! $$\frac{\alpha_0 u^* + \alpha_1 u^n + \alpha_2 u^{n-1}}{\Delta t}
-//!   = -(\beta_0 N^n + \beta_1 N^{n-1}) - \frac{\nabla p^n}{\rho} + \nu \nabla^2 u^* + \mathbf a,$$
+//!   = -(\beta_0 N^n + \beta_1 N^{n-1}) - \frac{\nabla p^n}{\rho}
+//!     + \frac1\rho\nabla\cdot\big(2\mu\,\mathbf D(u^*)\big) + \mathbf a,$$
 //!
 //! then the projection $u^{n+1} = u^* - \frac{\Delta t}{\alpha_0\rho}\nabla\phi$ and
-//! $p^{n+1} = p^n + \phi - \mu \nabla\cdot u^*$. With $\omega = \Delta t_n / \Delta t_{n-1}$,
+//! $p^{n+1} = p^n + \phi - \mu \nabla\cdot u^*$. A Newtonian fluid's viscous term is
+//! $\nu\nabla^2 u^*$, three decoupled Helmholtz solves (`viscous`); any other rheology is solved
+//! coupled with the viscosity lagged at the extrapolated velocity (`coupled_viscous`), so the
+//! step is never limited by the viscosity or its contrast. With $\omega = \Delta t_n / \Delta t_{n-1}$,
 //! $\alpha_0 = \frac{1+2\omega}{1+\omega}$, $\alpha_1 = -(1+\omega)$,
 //! $\alpha_2 = \frac{\omega^2}{1+\omega}$, $\beta_0 = 1+\omega$, $\beta_1 = -\omega$; the first step
 //! is backward/forward Euler ($\alpha = (1, -1, 0)$, $\beta = (1, 0)$). The scheme is second-order
 //! in time. Central advection with this extrapolation is weakly unstable without viscosity
 //! (growth $1 + O(C^4)$ per step), so high cell-Reynolds flows want $C \lesssim 0.5$.
 
-use super::{advection, cfl_time_step, Projection, Viscous};
+use super::{advection, cfl_time_step, CoupledViscous, Projection, Viscous};
 use crate::grid::{fill_velocity_ghosts, wrap_periodic, Field, Grid};
 use crate::parallel::{for_each_row, SharedMut};
+use crate::rheology::Rheology;
 use crate::solvers::SolveStats;
 use std::time::Instant;
 
-/// Constant fluid properties.
+/// Fluid properties.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FluidProperties {
     /// $\rho$ [kg/m³].
     pub density: f64,
-    /// $\mu$ [Pa s].
-    pub viscosity: f64,
+    /// The constitutive law $\mu(\dot\gamma)$.
+    pub rheology: Rheology,
     /// Body acceleration on the fluid, gravity plus any driving force [m/s²].
     pub acceleration: [f64; 3],
 }
@@ -35,8 +40,10 @@ pub struct SolverSettings {
     pub divergence_tolerance: f64,
     /// Relative max-norm residual of the viscous solve.
     pub viscous_tolerance: f64,
-    /// Most V-cycles per solve; a solve that needs more is reported as not converged.
+    /// Most V-cycles per multigrid solve; a solve that needs more is reported as not converged.
     pub max_cycles: usize,
+    /// Most conjugate-gradient iterations of the coupled viscous solve.
+    pub max_iterations: usize,
 }
 
 /// The evolving state.
@@ -120,7 +127,9 @@ impl Bdf2 {
 pub struct StepStats {
     pub dt: f64,
     pub pressure: SolveStats,
-    pub viscous: [SolveStats; 3],
+    /// The viscous solve: V-cycles summed over the three components (Newtonian), or
+    /// conjugate-gradient iterations (coupled solve) in `cycles`; the largest residuals.
+    pub viscous: SolveStats,
     /// Wall time of the phases [s]: advection and right-hand side, viscous solve, projection.
     pub seconds: PhaseSeconds,
 }
@@ -138,16 +147,37 @@ pub struct PhaseSeconds {
 pub struct FluidSolver {
     pub grid: Grid,
     pub properties: FluidProperties,
-    viscous: Viscous,
+    viscous: ViscousSolve,
     pub projection: Projection,
     advection: [Field; 3],
     rhs: [Field; 3],
 }
 
+/// The viscous solve of a Newtonian fluid (three decoupled Helmholtz problems) or of any other
+/// (one coupled variable-viscosity problem).
+#[derive(Debug, Clone)]
+enum ViscousSolve {
+    Newtonian(Viscous),
+    Coupled(Box<CoupledViscous>),
+}
+
 impl FluidSolver {
     pub fn new(grid: Grid, properties: FluidProperties, settings: SolverSettings) -> Self {
-        let nu = properties.viscosity / properties.density;
-        let viscous = Viscous::new(&grid, nu, settings.viscous_tolerance, settings.max_cycles);
+        let viscous = match properties.rheology.constant_viscosity() {
+            Some(mu) => ViscousSolve::Newtonian(Viscous::new(
+                &grid,
+                mu / properties.density,
+                settings.viscous_tolerance,
+                settings.max_cycles,
+            )),
+            None => ViscousSolve::Coupled(Box::new(CoupledViscous::new(
+                &grid,
+                properties.rheology,
+                properties.density,
+                settings.viscous_tolerance,
+                settings.max_iterations,
+            ))),
+        };
         let projection = Projection::new(&grid, settings.divergence_tolerance, settings.max_cycles);
         let zero = || std::array::from_fn(|_| Field::zeros(grid.cells));
         FluidSolver {
@@ -168,7 +198,11 @@ impl FluidSolver {
             .chain(&self.rhs)
             .map(Field::bytes)
             .sum();
-        fields + self.viscous.bytes() + self.projection.bytes()
+        let viscous = match &self.viscous {
+            ViscousSolve::Newtonian(v) => v.bytes(),
+            ViscousSolve::Coupled(v) => v.bytes(),
+        };
+        fields + viscous + self.projection.bytes()
     }
 
     /// The CFL-limited step for `state` (see [`cfl_time_step`]), with this solver's body force;
@@ -213,12 +247,19 @@ impl FluidSolver {
             }
         }
         let explicit_done = clock.elapsed().as_secs_f64();
-        let viscous = self.viscous.solve(
-            grid,
-            &mut state.velocity,
-            &mut self.rhs,
-            coefficients.alpha[0] / dt,
-        );
+        let sigma = coefficients.alpha[0] / dt;
+        let viscous = match &mut self.viscous {
+            ViscousSolve::Newtonian(v) => {
+                let stats = v.solve(grid, &mut state.velocity, &mut self.rhs, sigma);
+                SolveStats {
+                    cycles: stats.iter().map(|s| s.cycles).sum(),
+                    initial_residual: stats.iter().map(|s| s.initial_residual).fold(0.0, f64::max),
+                    final_residual: stats.iter().map(|s| s.final_residual).fold(0.0, f64::max),
+                    converged: stats.iter().all(|s| s.converged),
+                }
+            }
+            ViscousSolve::Coupled(v) => v.solve(grid, &mut state.velocity, &self.rhs, sigma),
+        };
 
         let viscous_done = clock.elapsed().as_secs_f64();
         let pressure = self.projection.project(
@@ -228,15 +269,21 @@ impl FluidSolver {
             coefficients.alpha[0],
             props.density,
         );
-        let mu = props.viscosity;
-        for ((p, phi), div) in state
+        // The rotational correction −μ ∇·u*, with the local (lagged) viscosity.
+        let viscous_solve = &self.viscous;
+        let mu = |n: usize| match viscous_solve {
+            ViscousSolve::Newtonian(_) => props.rheology.constant_viscosity().unwrap_or(0.0),
+            ViscousSolve::Coupled(v) => v.centre_viscosity(n),
+        };
+        for (n, ((p, phi), div)) in state
             .pressure
             .data
             .iter_mut()
             .zip(&self.projection.increment.data)
             .zip(&self.projection.predicted_divergence.data)
+            .enumerate()
         {
-            *p += phi - mu * div;
+            *p += phi - mu(n) * div;
         }
 
         let projection_done = clock.elapsed().as_secs_f64();

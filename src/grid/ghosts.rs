@@ -67,6 +67,25 @@ fn copy_layer(
     }
 }
 
+/// Fills the ghost layers of a cell-centred quantity along each cell-centred axis of `layout`:
+/// periodic images, the odd image $-q_1$ beyond a no-slip wall and the even image $q_1$ beyond a
+/// free-slip one. Strain-rate components other than the wall shear vanish on a no-slip wall
+/// (the velocity is uniform along it) and are symmetric about a free-slip one.
+pub fn fill_strain_ghosts(grid: &Grid, field: &mut Field, layout: &super::Layout) {
+    wrap_periodic(field, layout);
+    for axis in (0..3).filter(|&a| layout.centring[a] == Centring::Cell) {
+        let n = layout.cells[axis];
+        for side in 0..2 {
+            let (ghost, inside) = if side == 0 { (0, 1) } else { (n + 1, n) };
+            match grid.boundaries[axis][side] {
+                Boundary::Periodic => {}
+                Boundary::Wall { .. } => copy_layer(field, axis, ghost, |_| inside, |v| -v),
+                Boundary::FreeSlip => copy_layer(field, axis, ghost, |_| inside, |v| v),
+            }
+        }
+    }
+}
+
 /// Copies the periodic ghost layers of a field with the given layout: ghost $0 \leftarrow n$,
 /// ghost $n+1 \leftarrow 1$ along every periodic axis.
 pub fn wrap_periodic(field: &mut Field, layout: &super::Layout) {

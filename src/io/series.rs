@@ -26,7 +26,7 @@ pub struct SeriesRow {
     /// Final max-norm residual of the pressure solve [Pa/m²].
     pub pressure_residual: f64,
     /// V-cycles of the three viscous solves together.
-    pub viscous_cycles: usize,
+    pub viscous_iterations: usize,
     /// Largest final max-norm residual of the viscous solves [m/s²].
     pub viscous_residual: f64,
     /// Wall time since the run started [s].
@@ -82,7 +82,7 @@ const HEADER: [&str; 12] = [
     "cfl",
     "pressure_cycles",
     "pressure_residual",
-    "viscous_cycles",
+    "viscous_iterations",
     "viscous_residual",
     "wall_time",
 ];

@@ -169,7 +169,7 @@ pub fn run_case(
             dt = dt.min(t_end - state.time);
         }
         let stats = solver.step(&mut state, dt);
-        let converged = stats.pressure.converged && stats.viscous.iter().all(|s| s.converged);
+        let converged = stats.pressure.converged && stats.viscous.converged;
         if !warned_unconverged && !converged {
             warned_unconverged = true;
             progress(&format!(
@@ -261,12 +261,8 @@ fn row(solver: &FluidSolver, state: &FluidState, stats: &StepStats, started: Ins
         cfl: cfl_number(grid, &state.velocity, stats.dt),
         pressure_cycles: stats.pressure.cycles,
         pressure_residual: stats.pressure.final_residual,
-        viscous_cycles: stats.viscous.iter().map(|s| s.cycles).sum(),
-        viscous_residual: stats
-            .viscous
-            .iter()
-            .map(|s| s.final_residual)
-            .fold(0.0, f64::max),
+        viscous_iterations: stats.viscous.cycles,
+        viscous_residual: stats.viscous.final_residual,
         wall_time: started.elapsed().as_secs_f64(),
     }
 }

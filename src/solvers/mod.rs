@@ -3,14 +3,21 @@
 //! The engine (`multigrid`) knows only the V-cycle; an operator supplies, per level, its
 //! residual, smoother, coarsest-level solve and inter-grid transfers. `stencil` provides the
 //! constant-coefficient operator $\sigma x - \kappa \nabla_h^2 x$ used for the pressure Poisson
-//! equation ($\sigma = 0$) and the implicit viscous (Helmholtz) solve.
+//! equation ($\sigma = 0$) and the Newtonian implicit viscous (Helmholtz) solve; `diffusion` the
+//! variable-coefficient operator $\sigma x - \nabla\cdot(k\nabla x)$ whose V-cycles
+//! precondition the conjugate-gradient solve (`conjugate_gradient`) of the coupled
+//! variable-viscosity problem.
 
+mod conjugate_gradient;
+mod diffusion;
 mod hierarchy;
 mod multigrid;
 mod stencil;
 mod transfer;
 
+pub use conjugate_gradient::{conjugate_gradient, KrylovSystem, KrylovWork};
+pub use diffusion::DiffusionOperator;
 pub use hierarchy::coarsening_sequence;
-pub use multigrid::{Multigrid, MultigridOperator, MultigridSettings, SolveStats};
+pub use multigrid::{Multigrid, MultigridOperator, MultigridSettings, SolveStats, SweepOrder};
 pub use stencil::{AxisBc, StencilOperator, WALL_SOURCE_FACTOR};
 pub use transfer::AxisTransfer;

@@ -2,7 +2,8 @@
 //!
 //! For $A x = b$ on level $\ell$: pre-smooth, form $r = b - A x$, restrict $b_{\ell+1} = R r$,
 //! solve the coarse correction $A_{\ell+1} e = b_{\ell+1}$ by recursion from $e = 0$, prolong
-//! $x \leftarrow x + P e$, post-smooth. The coarsest level is solved by the operator itself.
+//! $x \leftarrow x + P e$, post-smooth (the pre-smoother's passes in reverse order, so that the
+//! cycle is symmetric). The coarsest level is solved by the operator itself.
 //! Singular operators (constant null space: periodic or all-Neumann Poisson) have the mean
 //! removed from the right-hand side before the solve and from the solution after it (the mean
 //! of an iterate does not change its residual, so the cycles need not remove it).
@@ -20,8 +21,8 @@ pub trait MultigridOperator: Sync {
     fn cells(&self, level: usize) -> [usize; 3];
     /// Writes $r = b - A x$ on the unknowns and returns $\max |r|$. May refresh `x`'s ghosts.
     fn residual(&self, level: usize, x: &mut Field, b: &Field, r: &mut Field) -> f64;
-    /// Applies `sweeps` smoothing sweeps to $A x = b$.
-    fn smooth(&self, level: usize, x: &mut Field, b: &Field, sweeps: usize);
+    /// Applies `sweeps` smoothing sweeps to $A x = b$, in `order`.
+    fn smooth(&self, level: usize, x: &mut Field, b: &Field, sweeps: usize, order: SweepOrder);
     /// Solves $A x = b$ on the coarsest level (to an accuracy well below one V-cycle's error).
     fn solve_coarsest(&self, x: &mut Field, b: &Field);
     /// Restricts the residual of `fine_level` onto the right-hand side of `fine_level + 1`.
@@ -32,6 +33,15 @@ pub trait MultigridOperator: Sync {
     fn is_singular(&self) -> bool;
     /// Removes the mean over the unknowns of `level`.
     fn remove_mean(&self, level: usize, field: &mut Field);
+}
+
+/// The order of a smoother's passes: the post-smoother runs the pre-smoother's passes in reverse
+/// (for red-black, black before red), which makes the V-cycle a symmetric operator, as a
+/// conjugate-gradient preconditioner must be.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SweepOrder {
+    Forward,
+    Reverse,
 }
 
 /// Cycle parameters.
@@ -178,7 +188,7 @@ fn v_cycle<O: MultigridOperator>(
         operator.solve_coarsest(x, b);
         return;
     }
-    operator.smooth(level, x, b, settings.pre_sweeps);
+    operator.smooth(level, x, b, settings.pre_sweeps, SweepOrder::Forward);
     let (residual, coarser_residuals) = residuals.split_first_mut().expect("residual per level");
     operator.residual(level, x, b, residual);
     let (correction, coarser_corrections) = corrections.split_first_mut().expect("coarse level");
@@ -196,5 +206,5 @@ fn v_cycle<O: MultigridOperator>(
         coarser_residuals,
     );
     operator.prolong_add(level, correction, x);
-    operator.smooth(level, x, b, settings.post_sweeps);
+    operator.smooth(level, x, b, settings.post_sweeps, SweepOrder::Reverse);
 }

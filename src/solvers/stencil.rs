@@ -22,7 +22,7 @@
 //! sweeps.
 
 use super::hierarchy::coarsening_sequence;
-use super::multigrid::MultigridOperator;
+use super::multigrid::{MultigridOperator, SweepOrder};
 use super::transfer::{AxisTransfer, Taps};
 use crate::grid::{wrap_periodic, Centring, Field, Layout};
 use crate::parallel::{for_each_row, for_each_row_with_scratch, max_rows, sum_rows, SharedMut};
@@ -249,7 +249,7 @@ unsafe fn relax(x: SharedMut, b: &[f64], n: usize, c: &[f64; 7], [sx, sy, sz]: [
 
 /// `target = T source` (or `target += T source` when `add`) on the unknowns of `layout`, for the
 /// tensor-product transfer whose per-axis taps (by target index) are `taps`.
-fn apply_transfer(
+pub(super) fn apply_transfer(
     source: &Field,
     target: &mut Field,
     layout: &Layout,
@@ -387,11 +387,16 @@ impl MultigridOperator for StencilOperator {
         )
     }
 
-    fn smooth(&self, level: usize, x: &mut Field, b: &Field, sweeps: usize) {
+    fn smooth(&self, level: usize, x: &mut Field, b: &Field, sweeps: usize, order: SweepOrder) {
         wrap_periodic(x, &self.levels[level].ghosts);
+        let colours = match order {
+            SweepOrder::Forward => [0, 1],
+            SweepOrder::Reverse => [1, 0],
+        };
         for _ in 0..sweeps {
-            self.half_sweep(level, x, b, 0);
-            self.half_sweep(level, x, b, 1);
+            for colour in colours {
+                self.half_sweep(level, x, b, colour);
+            }
         }
     }
 
@@ -399,7 +404,7 @@ impl MultigridOperator for StencilOperator {
         let level = self.levels.len() - 1;
         let longest = *self.levels[level].layout.cells.iter().max().unwrap_or(&1);
         let sweeps = (4 * longest * longest).clamp(20, 2000);
-        self.smooth(level, x, b, sweeps);
+        self.smooth(level, x, b, sweeps, SweepOrder::Forward);
         if self.is_singular() {
             self.remove_mean(level, x);
         }

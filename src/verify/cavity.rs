@@ -6,6 +6,7 @@
 use super::Outcome;
 use crate::fluid::{FluidProperties, FluidSolver, FluidState, SolverSettings};
 use crate::grid::{Boundary, Grid};
+use crate::rheology::Rheology;
 use std::time::Instant;
 
 /// Ghia et al. 1982, Table I, Re = 100: (y, u) on x = 0.5.
@@ -71,13 +72,16 @@ pub fn cavity_deviation(
     };
     let props = FluidProperties {
         density: 1.0,
-        viscosity: 1.0 / reynolds,
+        rheology: Rheology::Newtonian {
+            viscosity: 1.0 / reynolds,
+        },
         acceleration: [0.0; 3],
     };
     let tolerances = SolverSettings {
         divergence_tolerance: 1e-10,
         viscous_tolerance: 1e-10,
         max_cycles: 50,
+        max_iterations: 200,
     };
     let mut solver = FluidSolver::new(grid.clone(), props, tolerances);
     let mut state = FluidState::at_rest(&grid);

@@ -10,6 +10,7 @@
 use super::Outcome;
 use crate::fluid::{FluidProperties, FluidSolver, FluidState, SolverSettings};
 use crate::grid::{Boundary, Grid};
+use crate::rheology::Rheology;
 use std::time::Instant;
 
 const CELLS_ACROSS: usize = 16;
@@ -41,13 +42,14 @@ fn steady_error(channel: &Channel) -> (f64, u64) {
     };
     let props = FluidProperties {
         density: 1.0,
-        viscosity: nu,
+        rheology: Rheology::Newtonian { viscosity: nu },
         acceleration: [channel.force, 0.0, 0.0],
     };
     let settings = SolverSettings {
         divergence_tolerance: 1e-13,
         viscous_tolerance: 1e-13,
         max_cycles: 50,
+        max_iterations: 200,
     };
     let mut solver = FluidSolver::new(grid.clone(), props, settings);
     let mut state = FluidState::at_rest(&grid);

@@ -10,6 +10,7 @@
 use super::Outcome;
 use crate::fluid::{FluidProperties, FluidSolver, FluidState, SolverSettings};
 use crate::grid::{Boundary, Field, Grid};
+use crate::rheology::Rheology;
 use std::f64::consts::PI;
 use std::time::Instant;
 
@@ -52,13 +53,14 @@ fn run(n: usize, steps: usize) -> [Field; 3] {
     let grid = grid(n);
     let props = FluidProperties {
         density: 1.0,
-        viscosity: NU,
+        rheology: Rheology::Newtonian { viscosity: NU },
         acceleration: [0.0; 3],
     };
     let tolerances = SolverSettings {
         divergence_tolerance: 1e-13,
         viscous_tolerance: 1e-12,
         max_cycles: 50,
+        max_iterations: 200,
     };
     let mut state = FluidState::at_rest(&grid);
     exact_velocity(&grid, 0.0, &mut state.velocity);

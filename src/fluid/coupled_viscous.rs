@@ -1,0 +1,268 @@
+//! The implicit viscous solve of a generalised Newtonian fluid, all three components coupled:
+//!
+//! $$\frac{\alpha_0}{\Delta t}\,\mathbf u - \nabla_h\cdot\big(2\nu\,\mathbf D_h(\mathbf u)\big)
+//!   = \mathbf b, \qquad \nu = \mu(\dot\gamma)/\rho,$$
+//!
+//! with $\mathbf D_h$ the discrete strain rate of `strain_rate` and $\nu$ at the centres (normal
+//! stresses) and edges (shear stresses). The row of $u_c$ is
+//! $\sigma u_c - \delta_c(2\nu D_{cc})/h_c - \sum_{a\ne c} \delta_a(2\nu D_{ca})/h_a$.
+//! The viscosity is lagged: it is evaluated once per step from the extrapolated velocity
+//! $2u^n - u^{n-1}$ (the initial guess), which makes the problem linear, symmetric and positive
+//! definite; a steady state satisfies the nonlinear law exactly. Walls enter through the linear
+//! ghost, so the wall shear stress is $2\mu_w (u_1 - u_w)/h$ — symmetric, and second order in
+//! the global error (the quadratic ghost of the Newtonian solve is not symmetric once $\mu$
+//! varies).
+//!
+//! The solve is conjugate gradients preconditioned, component by component, by one V-cycle of
+//! the diagonal block $\sigma u_c - \partial_c(2\nu\,\partial_c u_c) - \sum_{a\ne c}
+//! \partial_a(\nu\,\partial_a u_c)$ (`solvers::DiffusionOperator`), which by Korn's inequality is
+//! spectrally equivalent to the coupled operator with a constant independent of the contrast.
+
+use super::strain_rate::{StaggeredScalar, StrainRate};
+use crate::grid::{fill_velocity_ghosts, wrap_periodic, Boundary, Centring, Field, Grid, Layout};
+use crate::parallel::{for_each_point, SharedMut};
+use crate::rheology::{Rheology, ViscosityLaw};
+use crate::solvers::{
+    conjugate_gradient, AxisBc, DiffusionOperator, KrylovSystem, KrylovWork, Multigrid,
+    MultigridSettings, SolveStats,
+};
+
+/// Operators, preconditioners and work arrays of the coupled solve.
+#[derive(Debug, Clone)]
+pub struct CoupledViscous {
+    rheology: Rheology,
+    density: f64,
+    /// The grid with every wall at rest: the ghosts of a correction.
+    homogeneous: Grid,
+    layouts: [Layout; 3],
+    strain: StrainRate,
+    /// $2\nu = 2\mu/\rho$ at centres and edges [m²/s].
+    twice_nu: StaggeredScalar,
+    preconditioners: [DiffusionOperator; 3],
+    multigrid: [Multigrid; 3],
+    residual: [Field; 3],
+    work: KrylovWork,
+    /// Relative tolerance: $\max|r| \le \epsilon \max|b|$.
+    pub tolerance: f64,
+    pub max_iterations: usize,
+}
+
+impl CoupledViscous {
+    pub fn new(
+        grid: &Grid,
+        rheology: Rheology,
+        density: f64,
+        tolerance: f64,
+        max_iterations: usize,
+    ) -> Self {
+        let mut homogeneous = grid.clone();
+        for side in homogeneous.boundaries.iter_mut().flatten() {
+            if let Boundary::Wall { velocity } = side {
+                *velocity = [0.0; 3];
+            }
+        }
+        let layouts = std::array::from_fn(|c| grid.face_layout(c));
+        let preconditioners: [DiffusionOperator; 3] = std::array::from_fn(|c| {
+            let layout: Layout = layouts[c];
+            let bc = std::array::from_fn(|a| {
+                std::array::from_fn(
+                    |side| match (grid.boundaries[a][side], layout.centring[a]) {
+                        (Boundary::Periodic, _) => AxisBc::Periodic,
+                        (_, Centring::Node) | (Boundary::Wall { .. }, Centring::Cell) => {
+                            AxisBc::Dirichlet
+                        }
+                        (Boundary::FreeSlip, Centring::Cell) => AxisBc::Neumann,
+                    },
+                )
+            });
+            DiffusionOperator::new(layout, grid.spacing, bc)
+        });
+        let multigrid = std::array::from_fn(|c| {
+            Multigrid::new(&preconditioners[c], MultigridSettings::default())
+        });
+        let zero = || std::array::from_fn(|_| Field::zeros(grid.cells));
+        CoupledViscous {
+            rheology,
+            density,
+            homogeneous,
+            layouts,
+            strain: StrainRate::new(grid),
+            twice_nu: StaggeredScalar::new(grid),
+            preconditioners,
+            multigrid,
+            residual: zero(),
+            work: KrylovWork::new(grid.cells),
+            tolerance,
+            max_iterations,
+        }
+    }
+
+    pub fn bytes(&self) -> usize {
+        self.strain.bytes()
+            + self.twice_nu.bytes()
+            + self
+                .preconditioners
+                .iter()
+                .map(|p| p.bytes())
+                .sum::<usize>()
+            + self.multigrid.iter().map(Multigrid::bytes).sum::<usize>()
+            + self.residual.iter().map(Field::bytes).sum::<usize>()
+            + self.work.bytes()
+    }
+
+    /// The lagged dynamic viscosity at the cell centres [Pa s] of the last solve.
+    pub fn centre_viscosity(&self, n: usize) -> f64 {
+        0.5 * self.density * self.twice_nu.centre.data[n]
+    }
+
+    /// Solves for `velocity` from the initial guess it holds (from which the viscosity is
+    /// evaluated), with $\sigma = \alpha_0/\Delta t$.
+    pub fn solve(
+        &mut self,
+        grid: &Grid,
+        velocity: &mut [Field; 3],
+        rhs: &[Field; 3],
+        sigma: f64,
+    ) -> SolveStats {
+        self.update_viscosity(grid, velocity);
+        for (c, preconditioner) in self.preconditioners.iter_mut().enumerate() {
+            for a in 0..3 {
+                let source = if a == c {
+                    &self.twice_nu.centre
+                } else {
+                    &self.twice_nu.edges[3 - a - c]
+                };
+                let scale = if a == c { 1.0 } else { 0.5 };
+                let target = preconditioner.coefficients_mut(a);
+                target
+                    .data
+                    .iter_mut()
+                    .zip(&source.data)
+                    .for_each(|(t, s)| *t = scale * s);
+            }
+            preconditioner.assemble(sigma);
+        }
+
+        // r = b - A u0, with the walls' own velocities in the ghosts.
+        apply_operator(
+            grid,
+            &self.layouts,
+            &mut self.strain,
+            &self.twice_nu,
+            sigma,
+            velocity,
+            &mut self.residual,
+        );
+        let mut scale = 0.0f64;
+        for (r, b) in self.residual.iter_mut().zip(rhs) {
+            for (r, b) in r.data.iter_mut().zip(&b.data) {
+                *r = b - *r;
+                scale = scale.max(b.abs());
+            }
+        }
+        let tolerance = (self.tolerance * scale).max(f64::MIN_POSITIVE);
+        let mut system = CoupledSystem {
+            grid: &self.homogeneous,
+            layouts: &self.layouts,
+            strain: &mut self.strain,
+            twice_nu: &self.twice_nu,
+            sigma,
+            preconditioners: &self.preconditioners,
+            multigrid: &mut self.multigrid,
+        };
+        let stats = conjugate_gradient(
+            &mut system,
+            velocity,
+            &mut self.residual,
+            &mut self.work,
+            tolerance,
+            self.max_iterations,
+        );
+        fill_velocity_ghosts(grid, velocity);
+        stats
+    }
+
+    /// $2\mu(\dot\gamma)/\rho$ at centres and edges from `velocity`.
+    fn update_viscosity(&mut self, grid: &Grid, velocity: &mut [Field; 3]) {
+        fill_velocity_ghosts(grid, velocity);
+        self.strain.compute(grid, velocity);
+        self.strain.magnitude(grid, &mut self.twice_nu);
+        let (law, factor) = (self.rheology, 2.0 / self.density);
+        self.twice_nu
+            .map_in_place(|rate| factor * law.apparent_viscosity(rate));
+        wrap_periodic(&mut self.twice_nu.centre, &grid.cell_layout());
+    }
+}
+
+/// `out = σ v − ∇·(2ν D(v))` on the unknowns, with `v`'s ghosts filled for `grid`'s walls.
+fn apply_operator(
+    grid: &Grid,
+    layouts: &[Layout; 3],
+    strain: &mut StrainRate,
+    twice_nu: &StaggeredScalar,
+    sigma: f64,
+    v: &mut [Field; 3],
+    out: &mut [Field; 3],
+) {
+    fill_velocity_ghosts(grid, v);
+    strain.compute_components(grid, v, Some(twice_nu));
+    let cell_layout = grid.cell_layout();
+    for normal in &mut strain.normal {
+        wrap_periodic(normal, &cell_layout);
+    }
+    let dims = v[0].dims;
+    let s = [1, dims[0], dims[0] * dims[1]];
+    let inv_h = grid.spacing.map(|h| 1.0 / h);
+    for c in 0..3 {
+        let (u, normal) = (&v[c].data, &strain.normal[c].data);
+        let shears: [(usize, &[f64]); 2] = {
+            let others = [(c + 1) % 3, (c + 2) % 3];
+            others.map(|a| (a, strain.shear[3 - a - c].data.as_slice()))
+        };
+        let os = SharedMut::new(&mut out[c].data);
+        for_each_point(dims, layouts[c].range, |n| {
+            let mut divergence = (normal[n + s[c]] - normal[n]) * inv_h[c];
+            for (a, shear) in shears {
+                divergence += (shear[n] - shear[n - s[a]]) * inv_h[a];
+            }
+            // SAFETY: every point is written by exactly one task.
+            unsafe { os.set(n, sigma * u[n] - divergence) };
+        });
+    }
+}
+
+/// The coupled operator with homogeneous walls and its block preconditioner, for CG.
+struct CoupledSystem<'a> {
+    grid: &'a Grid,
+    layouts: &'a [Layout; 3],
+    strain: &'a mut StrainRate,
+    twice_nu: &'a StaggeredScalar,
+    sigma: f64,
+    preconditioners: &'a [DiffusionOperator; 3],
+    multigrid: &'a mut [Multigrid; 3],
+}
+
+impl KrylovSystem for CoupledSystem<'_> {
+    fn layouts(&self) -> &[Layout; 3] {
+        self.layouts
+    }
+
+    fn apply(&mut self, p: &mut [Field; 3], q: &mut [Field; 3]) {
+        apply_operator(
+            self.grid,
+            self.layouts,
+            self.strain,
+            self.twice_nu,
+            self.sigma,
+            p,
+            q,
+        );
+    }
+
+    fn precondition(&mut self, r: &[Field; 3], z: &mut [Field; 3]) {
+        for c in 0..3 {
+            z[c].fill(0.0);
+            self.multigrid[c].cycle(&self.preconditioners[c], &mut z[c], &r[c]);
+        }
+    }
+}

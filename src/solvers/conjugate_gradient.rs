@@ -1,0 +1,146 @@
+//! Preconditioned conjugate gradients for a symmetric positive definite system $A x = b$ whose
+//! unknowns are the three velocity components:
+//!
+//! $$\alpha_k = \frac{r_k\cdot z_k}{p_k\cdot A p_k},\quad x_{k+1} = x_k + \alpha_k p_k,\quad
+//!   r_{k+1} = r_k - \alpha_k A p_k,\quad z_{k+1} = M^{-1} r_{k+1},$$
+//! $$\beta_k = \frac{z_{k+1}\cdot(r_{k+1} - r_k)}{r_k\cdot z_k},\qquad p_{k+1} = z_{k+1} + \beta_k p_k.$$
+//!
+//! The Polak–Ribière form of $\beta$ (flexible CG) equals the classical one for an exactly
+//! symmetric preconditioner and keeps the iteration convergent when the multigrid cycle is only
+//! nearly symmetric (its coarsest solve is iterative). Convergence is judged in the max norm of
+//! the residual. Dot products are summed row by row in a fixed order, so the iterates do not
+//! depend on the thread count.
+
+use super::multigrid::SolveStats;
+use crate::grid::{Field, Layout};
+use crate::parallel::{for_each_point, max_rows, sum_points, SharedMut};
+
+/// The operator and preconditioner of a CG solve on three fields.
+pub trait KrylovSystem {
+    /// The unknowns of each component.
+    fn layouts(&self) -> &[Layout; 3];
+    /// $q = A p$ on the unknowns (may refresh `p`'s ghosts).
+    fn apply(&mut self, p: &mut [Field; 3], q: &mut [Field; 3]);
+    /// $z = M^{-1} r$ on the unknowns.
+    fn precondition(&mut self, r: &[Field; 3], z: &mut [Field; 3]);
+}
+
+/// Work vectors of the iteration: $z$, $p$, $q = A p$.
+#[derive(Debug, Clone)]
+pub struct KrylovWork {
+    z: [Field; 3],
+    p: [Field; 3],
+    q: [Field; 3],
+}
+
+impl KrylovWork {
+    pub fn new(cells: [usize; 3]) -> Self {
+        let zero = || std::array::from_fn(|_| Field::zeros(cells));
+        KrylovWork {
+            z: zero(),
+            p: zero(),
+            q: zero(),
+        }
+    }
+
+    pub fn bytes(&self) -> usize {
+        self.z
+            .iter()
+            .chain(&self.p)
+            .chain(&self.q)
+            .map(Field::bytes)
+            .sum()
+    }
+}
+
+fn dot(layouts: &[Layout; 3], a: &[Field; 3], b: &[Field; 3]) -> f64 {
+    (0..3)
+        .map(|c| {
+            let (x, y) = (&a[c].data, &b[c].data);
+            sum_points(a[c].dims, layouts[c].range, |n| x[n] * y[n])
+        })
+        .sum()
+}
+
+fn max_abs(layouts: &[Layout; 3], a: &[Field; 3]) -> f64 {
+    (0..3)
+        .map(|c| {
+            let (field, layout) = (&a[c], &layouts[c]);
+            let (lo, hi) = layout.range[0];
+            max_rows(
+                layout.rows_j(),
+                layout.rows_k(),
+                layout.unknowns(),
+                |j, k| {
+                    let row = field.index(0, j, k);
+                    field.data[row + lo..=row + hi]
+                        .iter()
+                        .fold(0.0f64, |m, v| m.max(v.abs()))
+                },
+            )
+        })
+        .fold(0.0, f64::max)
+}
+
+/// `y = a x + b y` on the unknowns.
+fn combine(layouts: &[Layout; 3], a: f64, x: &[Field; 3], b: f64, y: &mut [Field; 3]) {
+    for c in 0..3 {
+        let xs = &x[c].data;
+        let dims = y[c].dims;
+        let ys = SharedMut::new(&mut y[c].data);
+        // SAFETY: every point is written by exactly one task.
+        for_each_point(dims, layouts[c].range, |n| unsafe {
+            ys.set(n, a * xs[n] + b * ys.get(n))
+        });
+    }
+}
+
+/// Solves $A e = r$ for the correction of `x`: on entry `residual` holds $b - A x_0$; on return
+/// `x` is updated and `residual` holds the final residual. Stops when
+/// $\max|r| \le$ `tolerance` or after `max_iterations`; `cycles` in the stats counts iterations.
+pub fn conjugate_gradient(
+    system: &mut impl KrylovSystem,
+    x: &mut [Field; 3],
+    residual: &mut [Field; 3],
+    work: &mut KrylovWork,
+    tolerance: f64,
+    max_iterations: usize,
+) -> SolveStats {
+    let layouts = *system.layouts();
+    let initial = max_abs(&layouts, residual);
+    let mut stats = SolveStats {
+        cycles: 0,
+        initial_residual: initial,
+        final_residual: initial,
+        converged: initial <= tolerance,
+    };
+    if stats.converged {
+        return stats;
+    }
+    let KrylovWork { z, p, q } = work;
+    system.precondition(residual, z);
+    combine(&layouts, 1.0, z, 0.0, p);
+    let mut rho = dot(&layouts, residual, z);
+    while stats.cycles < max_iterations {
+        system.apply(p, q);
+        let curvature = dot(&layouts, p, q);
+        if !(curvature > 0.0 && rho.is_finite()) {
+            break;
+        }
+        let alpha = rho / curvature;
+        combine(&layouts, alpha, p, 1.0, x);
+        combine(&layouts, -alpha, q, 1.0, residual);
+        stats.cycles += 1;
+        stats.final_residual = max_abs(&layouts, residual);
+        if stats.final_residual <= tolerance {
+            stats.converged = true;
+            break;
+        }
+        system.precondition(residual, z);
+        // r_{k+1} - r_k = -α q.
+        let beta = -alpha * dot(&layouts, z, q) / rho;
+        rho = dot(&layouts, residual, z);
+        combine(&layouts, 1.0, z, beta, p);
+    }
+    stats
+}

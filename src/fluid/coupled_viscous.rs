@@ -6,12 +6,23 @@
 //! with $\mathbf D_h$ the discrete strain rate of `strain_rate` and $\nu$ at the centres (normal
 //! stresses) and edges (shear stresses). The row of $u_c$ is
 //! $\sigma u_c - \delta_c(2\nu D_{cc})/h_c - \sum_{a\ne c} \delta_a(2\nu D_{ca})/h_a$.
-//! The viscosity is lagged: it is evaluated once per step from the extrapolated velocity
-//! $2u^n - u^{n-1}$ (the initial guess), which makes the problem linear, symmetric and positive
-//! definite; a steady state satisfies the nonlinear law exactly. Walls enter through the linear
-//! ghost, so the wall shear stress is $2\mu_w (u_1 - u_w)/h$ — symmetric, and second order in
-//! the global error (the quadratic ghost of the Newtonian solve is not symmetric once $\mu$
-//! varies).
+//! The viscosity is lagged: it is evaluated once per step from $\tfrac12(u^n + u^{n-1})$, which
+//! makes the problem linear, symmetric and positive definite; a steady state satisfies the
+//! nonlinear law exactly. The average matters: the lagged-viscosity (Picard) map of a
+//! regularised yield-stress law can have a period-two cycle, which the average removes. Lagging
+//! at $u^n$ locks into that cycle (HB Poiseuille, $n = 1.5$, $y_0/h = 0.2$, $\Delta t = 0.1$),
+//! and at the extrapolation $2u^n - u^{n-1}$ amplifies it until it diverges ($\Delta t = 1$).
+//! The lag is first order in $\Delta t$, in the viscosity only.
+//!
+//! Walls: the residual $\mathbf b - A\mathbf u_0$ is formed with the quadratic no-slip ghost
+//! (wall shear rate $(9u_1 - u_2 - 8u_w)/(3h)$, exact for parabolas, as in the Newtonian solve),
+//! but the correction is solved with the linear ghost $-e_1$ (wall shear $2e_1/h$), because the
+//! quadratic closure is not symmetric once $\mu$ varies along the wall. This is one step of
+//! defect correction per time step: the iteration matrix $A_\text{lin}^{-1}(A_\text{lin} -
+//! A_\text{quad})$ lives on the wall rows only and has a spectral radius well below one, and a
+//! steady state satisfies the second-order closure exactly. (With the linear closure alone the
+//! wall half-cell integrates the shear rate to first order, an error of $h^2\dot\gamma'_w/8$
+//! in every velocity: 1.2 % of the plug velocity for $n = 0.5$, plug fraction 0.5, 32 cells.)
 //!
 //! The solve is conjugate gradients preconditioned, component by component, by one V-cycle of
 //! the diagonal block $\sigma u_c - \partial_c(2\nu\,\partial_c u_c) - \sum_{a\ne c}
@@ -19,11 +30,14 @@
 //! spectrally equivalent to the coupled operator with a constant independent of the contrast.
 
 use super::strain_rate::{StaggeredScalar, StrainRate};
-use crate::grid::{fill_velocity_ghosts, wrap_periodic, Boundary, Centring, Field, Grid, Layout};
+use crate::grid::{
+    fill_velocity_ghosts, fill_velocity_ghosts_with, wrap_periodic, Boundary, Centring, Field,
+    Grid, Layout, WallGhost,
+};
 use crate::parallel::{for_each_point, SharedMut};
 use crate::rheology::{Rheology, ViscosityLaw};
 use crate::solvers::{
-    conjugate_gradient, AxisBc, DiffusionOperator, KrylovSystem, KrylovWork, Multigrid,
+    conjugate_gradient, max_abs, AxisBc, DiffusionOperator, KrylovSystem, KrylovWork, Multigrid,
     MultigridSettings, SolveStats,
 };
 
@@ -42,7 +56,7 @@ pub struct CoupledViscous {
     multigrid: [Multigrid; 3],
     residual: [Field; 3],
     work: KrylovWork,
-    /// Relative tolerance: $\max|r| \le \epsilon \max|b|$.
+    /// Relative tolerance: $\max|r/A_{pp}| \le \epsilon \max(|u_0|, |b/A_{pp}|)$.
     pub tolerance: f64,
     pub max_iterations: usize,
 }
@@ -115,8 +129,40 @@ impl CoupledViscous {
         0.5 * self.density * self.twice_nu.centre.data[n]
     }
 
-    /// Solves for `velocity` from the initial guess it holds (from which the viscosity is
-    /// evaluated), with $\sigma = \alpha_0/\Delta t$.
+    /// Evaluates the lagged viscosity from $\tfrac12(u^n + u^{n-1})$, or from $u^n$ alone on
+    /// the first step (`previous` absent); ghosts must be filled.
+    pub fn lag_viscosity(
+        &mut self,
+        grid: &Grid,
+        current: &[Field; 3],
+        previous: Option<&[Field; 3]>,
+    ) {
+        let lagged = &mut self.residual;
+        for c in 0..3 {
+            match previous {
+                Some(previous) => {
+                    for ((l, a), b) in lagged[c]
+                        .data
+                        .iter_mut()
+                        .zip(&current[c].data)
+                        .zip(&previous[c].data)
+                    {
+                        *l = 0.5 * (a + b);
+                    }
+                }
+                None => lagged[c].data.copy_from_slice(&current[c].data),
+            }
+        }
+        self.strain.compute(grid, &self.residual);
+        self.strain.magnitude(grid, &mut self.twice_nu);
+        let (law, factor) = (self.rheology, 2.0 / self.density);
+        self.twice_nu
+            .map_in_place(|rate| factor * law.apparent_viscosity(rate));
+        wrap_periodic(&mut self.twice_nu.centre, &grid.cell_layout());
+    }
+
+    /// Solves for `velocity` from the initial guess it holds, with $\sigma = \alpha_0/\Delta t$
+    /// and the viscosity of the last [`CoupledViscous::lag_viscosity`].
     pub fn solve(
         &mut self,
         grid: &Grid,
@@ -124,7 +170,6 @@ impl CoupledViscous {
         rhs: &[Field; 3],
         sigma: f64,
     ) -> SolveStats {
-        self.update_viscosity(grid, velocity);
         for (c, preconditioner) in self.preconditioners.iter_mut().enumerate() {
             for a in 0..3 {
                 let source = if a == c {
@@ -143,9 +188,10 @@ impl CoupledViscous {
             preconditioner.assemble(sigma);
         }
 
-        // r = b - A u0, with the walls' own velocities in the ghosts.
+        // r = b - A u0 with the second-order wall closure and the walls' own velocities.
         apply_operator(
             grid,
+            WallGhost::Quadratic,
             &self.layouts,
             &mut self.strain,
             &self.twice_nu,
@@ -153,13 +199,20 @@ impl CoupledViscous {
             velocity,
             &mut self.residual,
         );
-        let mut scale = 0.0f64;
         for (r, b) in self.residual.iter_mut().zip(rhs) {
             for (r, b) in r.data.iter_mut().zip(&b.data) {
                 *r = b - *r;
-                scale = scale.max(b.abs());
             }
         }
+        // Convergence is judged on the Jacobi-scaled residual max|r/A_pp| [m/s], relative to
+        // the velocity scale max(|u0|, |b/A_pp|). An unscaled max|r| cannot reach 1e-8 at a
+        // contrast of 10⁶: round-off in the stiff region alone is ε max|A_pp u|.
+        let scale = self
+            .preconditioners
+            .iter()
+            .zip(rhs)
+            .map(|(p, b)| p.max_scaled(b))
+            .fold(max_abs(&self.layouts, velocity), f64::max);
         let tolerance = (self.tolerance * scale).max(f64::MIN_POSITIVE);
         let mut system = CoupledSystem {
             grid: &self.homogeneous,
@@ -181,22 +234,14 @@ impl CoupledViscous {
         fill_velocity_ghosts(grid, velocity);
         stats
     }
-
-    /// $2\mu(\dot\gamma)/\rho$ at centres and edges from `velocity`.
-    fn update_viscosity(&mut self, grid: &Grid, velocity: &mut [Field; 3]) {
-        fill_velocity_ghosts(grid, velocity);
-        self.strain.compute(grid, velocity);
-        self.strain.magnitude(grid, &mut self.twice_nu);
-        let (law, factor) = (self.rheology, 2.0 / self.density);
-        self.twice_nu
-            .map_in_place(|rate| factor * law.apparent_viscosity(rate));
-        wrap_periodic(&mut self.twice_nu.centre, &grid.cell_layout());
-    }
 }
 
-/// `out = σ v − ∇·(2ν D(v))` on the unknowns, with `v`'s ghosts filled for `grid`'s walls.
+/// `out = σ v − ∇·(2ν D(v))` on the unknowns, with `v`'s ghosts filled for `grid`'s walls by
+/// the given closure.
+#[allow(clippy::too_many_arguments)]
 fn apply_operator(
     grid: &Grid,
+    closure: WallGhost,
     layouts: &[Layout; 3],
     strain: &mut StrainRate,
     twice_nu: &StaggeredScalar,
@@ -204,7 +249,7 @@ fn apply_operator(
     v: &mut [Field; 3],
     out: &mut [Field; 3],
 ) {
-    fill_velocity_ghosts(grid, v);
+    fill_velocity_ghosts_with(grid, v, closure);
     strain.compute_components(grid, v, Some(twice_nu));
     let cell_layout = grid.cell_layout();
     for normal in &mut strain.normal {
@@ -250,6 +295,7 @@ impl KrylovSystem for CoupledSystem<'_> {
     fn apply(&mut self, p: &mut [Field; 3], q: &mut [Field; 3]) {
         apply_operator(
             self.grid,
+            WallGhost::Linear,
             self.layouts,
             self.strain,
             self.twice_nu,
@@ -257,6 +303,14 @@ impl KrylovSystem for CoupledSystem<'_> {
             p,
             q,
         );
+    }
+
+    fn norm(&self, r: &[Field; 3]) -> f64 {
+        self.preconditioners
+            .iter()
+            .zip(r)
+            .map(|(p, r)| p.max_scaled(r))
+            .fold(0.0, f64::max)
     }
 
     fn precondition(&mut self, r: &[Field; 3], z: &mut [Field; 3]) {

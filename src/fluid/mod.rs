@@ -1,8 +1,8 @@
 //! The incompressible Navier–Stokes solver on the MAC grid,
 //!
-//! $$\partial_t \mathbf u + \nabla\cdot(\mathbf u \mathbf u) = -\nabla p/\rho
-//!   + \frac1\rho\nabla\cdot\big(2\mu(\dot\gamma)\,\mathbf D\big) + \mathbf a,
-//!   \qquad \nabla\cdot\mathbf u = 0,$$
+//! $$\partial_t \mathbf u + \nabla\cdot(\mathbf u \mathbf u) = -\nabla p/\rho +
+//!   \frac1\rho\nabla\cdot\big(2\mu(\dot\gamma)\,\mathbf D\big) + \mathbf a, \qquad
+//!   \nabla\cdot\mathbf u = 0,$$
 //!
 //! advanced by the semi-implicit SBDF2 scheme (BDF2 for the viscous term, second-order
 //! extrapolation of the explicit advection) with an incremental, rotational pressure projection.

@@ -1,14 +1,15 @@
 //! One time step of the fluid (SBDF2 with incremental rotational projection):
 //!
 //! $$\frac{\alpha_0 u^* + \alpha_1 u^n + \alpha_2 u^{n-1}}{\Delta t}
-//!   = -(\beta_0 N^n + \beta_1 N^{n-1}) - \frac{\nabla p^n}{\rho}
-//!     + \frac1\rho\nabla\cdot\big(2\mu\,\mathbf D(u^*)\big) + \mathbf a,$$
+//!   = -(\beta_0 N^n + \beta_1 N^{n-1}) - \frac{\nabla p^n}{\rho} +
+//!     \frac1\rho\nabla\cdot\big(2\mu\,\mathbf D(u^*)\big) + \mathbf a,$$
 //!
 //! then the projection $u^{n+1} = u^* - \frac{\Delta t}{\alpha_0\rho}\nabla\phi$ and
 //! $p^{n+1} = p^n + \phi - \mu \nabla\cdot u^*$. A Newtonian fluid's viscous term is
 //! $\nu\nabla^2 u^*$, three decoupled Helmholtz solves (`viscous`); any other rheology is solved
-//! coupled with the viscosity lagged at the extrapolated velocity (`coupled_viscous`), so the
-//! step is never limited by the viscosity or its contrast. With $\omega = \Delta t_n / \Delta t_{n-1}$,
+//! coupled with the viscosity lagged at $\tfrac12(u^n + u^{n-1})$ (`coupled_viscous`), so the
+//! step is never limited by the viscosity or its contrast; the rotational correction then uses
+//! the local lagged viscosity. With $\omega = \Delta t_n / \Delta t_{n-1}$,
 //! $\alpha_0 = \frac{1+2\omega}{1+\omega}$, $\alpha_1 = -(1+\omega)$,
 //! $\alpha_2 = \frac{\omega^2}{1+\omega}$, $\beta_0 = 1+\omega$, $\beta_1 = -\omega$; the first step
 //! is backward/forward Euler ($\alpha = (1, -1, 0)$, $\beta = (1, 0)$). The scheme is second-order
@@ -157,19 +158,19 @@ pub struct FluidSolver {
 /// (one coupled variable-viscosity problem).
 #[derive(Debug, Clone)]
 enum ViscousSolve {
-    Newtonian(Viscous),
+    Newtonian(Box<Viscous>),
     Coupled(Box<CoupledViscous>),
 }
 
 impl FluidSolver {
     pub fn new(grid: Grid, properties: FluidProperties, settings: SolverSettings) -> Self {
         let viscous = match properties.rheology.constant_viscosity() {
-            Some(mu) => ViscousSolve::Newtonian(Viscous::new(
+            Some(mu) => ViscousSolve::Newtonian(Box::new(Viscous::new(
                 &grid,
                 mu / properties.density,
                 settings.viscous_tolerance,
                 settings.max_cycles,
-            )),
+            ))),
             None => ViscousSolve::Coupled(Box::new(CoupledViscous::new(
                 &grid,
                 properties.rheology,
@@ -238,6 +239,10 @@ impl FluidSolver {
             &mut self.rhs,
         );
 
+        if let ViscousSolve::Coupled(v) = &mut self.viscous {
+            let previous = state.previous_dt.map(|_| &state.previous_velocity);
+            v.lag_viscosity(grid, &state.velocity, previous);
+        }
         // u^{n-1} <- u^n; the initial guess for u* is the extrapolation β0 u^n + β1 u^{n-1}.
         std::mem::swap(&mut state.previous_velocity, &mut state.velocity);
         let [b0, b1] = coefficients.beta;

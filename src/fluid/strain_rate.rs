@@ -17,7 +17,7 @@
 //! kind.
 
 use crate::grid::{fill_strain_ghosts, Centring, Field, Grid, Layout};
-use crate::parallel::{for_each_point, IndexBox, SharedMut};
+use crate::parallel::{for_each_point, IndexBox, SharedMut, PARALLEL_THRESHOLD};
 use rayon::prelude::*;
 
 /// The axes $(a, b)$ of the shear rate held on the edges along `t`.
@@ -86,7 +86,11 @@ impl StaggeredScalar {
     /// Applies `map` to every value (ghosts included).
     pub fn map_in_place(&mut self, map: impl Fn(f64) -> f64 + Sync) {
         for field in std::iter::once(&mut self.centre).chain(self.edges.iter_mut()) {
-            field.data.par_iter_mut().for_each(|v| *v = map(*v));
+            if field.data.len() >= PARALLEL_THRESHOLD {
+                field.data.par_iter_mut().for_each(|v| *v = map(*v));
+            } else {
+                field.data.iter_mut().for_each(|v| *v = map(*v));
+            }
         }
     }
 }

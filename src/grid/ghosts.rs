@@ -1,15 +1,32 @@
-//! Ghost values of the velocity, for advection and output.
+//! Ghost values of the velocity, for advection, strain rates and stresses.
 //!
 //! Periodic axes copy the opposite layer: ghost $0 \leftarrow n$, ghost $n+1 \leftarrow 1$.
 //! At a wall the normal component is zero on the boundary face; a tangential component gets the
-//! linear ghost $u_g = 2 u_w - u_1$ (no-slip) or $u_g = u_1$ (free-slip). The viscous operator
-//! does not read these ghosts: it carries its own second-order wall closure (see
-//! `solvers::stencil`). Advection reads them only multiplied by a zero normal velocity.
+//! quadratic no-slip ghost $u_g = (8u_w - 6u_1 + u_2)/3$, exact for parabolas, so that
+//! $(u_1 - u_g)/h$ is the second-order wall shear rate $(9u_1 - u_2 - 8u_w)/(3h)$ (the closure
+//! of `solvers::stencil` too), or the free-slip ghost $u_g = u_1$. A *correction* of a coupled
+//! viscous solve takes the linear ghost $u_g = -u_1$ instead ([`WallGhost::Linear`]), which keeps
+//! that operator symmetric. Advection reads the ghosts only multiplied by a zero normal velocity.
 
 use super::{Boundary, Centring, Field, Grid};
 
-/// Fills the ghost layers (and the wall faces) of the three velocity components.
+/// The no-slip ghost of a tangential velocity component.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum WallGhost {
+    /// $u_g = (8u_w - 6u_1 + u_2)/3$: second-order wall shear.
+    Quadratic,
+    /// $u_g = 2u_w - u_1$: a symmetric operator.
+    Linear,
+}
+
+/// Fills the ghost layers (and the wall faces) of the three velocity components, with the
+/// quadratic no-slip ghost.
 pub fn fill_velocity_ghosts(grid: &Grid, velocity: &mut [Field; 3]) {
+    fill_velocity_ghosts_with(grid, velocity, WallGhost::Quadratic);
+}
+
+/// Fills the ghost layers with the given no-slip closure.
+pub fn fill_velocity_ghosts_with(grid: &Grid, velocity: &mut [Field; 3], closure: WallGhost) {
     for (component, field) in velocity.iter_mut().enumerate() {
         let layout = grid.face_layout(component);
         wrap_periodic(field, &layout);
@@ -27,9 +44,23 @@ pub fn fill_velocity_ghosts(grid: &Grid, velocity: &mut [Field; 3]) {
                         }
                     }
                     (Boundary::Wall { velocity }, Centring::Cell) => {
-                        let (ghost, inside) = if side == 0 { (0, 1) } else { (n + 1, n) };
+                        let (ghost, inside, next) = if side == 0 {
+                            (0, 1, 2)
+                        } else {
+                            (n + 1, n, n - 1)
+                        };
                         let wall = velocity[component];
-                        copy_layer(field, axis, ghost, |_| inside, |v| 2.0 * wall - v);
+                        match closure {
+                            WallGhost::Linear => {
+                                copy_layer(field, axis, ghost, |_| inside, |v| 2.0 * wall - v)
+                            }
+                            WallGhost::Quadratic => {
+                                copy_layer(field, axis, ghost, |_| next, |v| v / 3.0);
+                                add_layer(field, axis, ghost, inside, |v| {
+                                    (8.0 * wall - 6.0 * v) / 3.0
+                                });
+                            }
+                        }
                     }
                     (Boundary::FreeSlip, Centring::Cell) => {
                         let (ghost, inside) = if side == 0 { (0, 1) } else { (n + 1, n) };
@@ -63,6 +94,30 @@ fn copy_layer(
         let base = b * block_stride;
         for q in base..base + run {
             field.data[q + to] = map(field.data[q + from]);
+        }
+    }
+}
+
+/// Adds `map(value at layer source)` to the layer `target` along `axis` (whole padded extent).
+fn add_layer(
+    field: &mut Field,
+    axis: usize,
+    target: usize,
+    source: usize,
+    map: impl Fn(f64) -> f64,
+) {
+    let [d0, d1, d2] = field.dims;
+    let (blocks, block_stride, run) = match axis {
+        0 => (d1 * d2, d0, 1),
+        1 => (d2, d0 * d1, d0),
+        _ => (1, 0, d0 * d1),
+    };
+    let stride = field.stride(axis);
+    let (to, from) = (target * stride, source * stride);
+    for b in 0..blocks {
+        let base = b * block_stride;
+        for q in base..base + run {
+            field.data[q + to] += map(field.data[q + from]);
         }
     }
 }

@@ -18,7 +18,9 @@ mod staggering;
 
 pub use boundary::{Boundary, BoundaryKind};
 pub use field::Field;
-pub use ghosts::{fill_strain_ghosts, fill_velocity_ghosts, wrap_periodic};
+pub use ghosts::{
+    fill_strain_ghosts, fill_velocity_ghosts, fill_velocity_ghosts_with, wrap_periodic, WallGhost,
+};
 pub use staggering::{Centring, Layout};
 
 /// Axis names for messages.

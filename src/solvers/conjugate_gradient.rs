@@ -8,7 +8,7 @@
 //! The Polak–Ribière form of $\beta$ (flexible CG) equals the classical one for an exactly
 //! symmetric preconditioner and keeps the iteration convergent when the multigrid cycle is only
 //! nearly symmetric (its coarsest solve is iterative). Convergence is judged in the max norm of
-//! the residual. Dot products are summed row by row in a fixed order, so the iterates do not
+//! the residual, or in a norm the system chooses. Dot products are summed row by row in a fixed order, so the iterates do not
 //! depend on the thread count.
 
 use super::multigrid::SolveStats;
@@ -23,6 +23,10 @@ pub trait KrylovSystem {
     fn apply(&mut self, p: &mut [Field; 3], q: &mut [Field; 3]);
     /// $z = M^{-1} r$ on the unknowns.
     fn precondition(&mut self, r: &[Field; 3], z: &mut [Field; 3]);
+    /// The norm convergence is judged in (the max norm unless the system says otherwise).
+    fn norm(&self, r: &[Field; 3]) -> f64 {
+        max_abs(self.layouts(), r)
+    }
 }
 
 /// Work vectors of the iteration: $z$, $p$, $q = A p$.
@@ -62,7 +66,7 @@ fn dot(layouts: &[Layout; 3], a: &[Field; 3], b: &[Field; 3]) -> f64 {
         .sum()
 }
 
-fn max_abs(layouts: &[Layout; 3], a: &[Field; 3]) -> f64 {
+pub fn max_abs(layouts: &[Layout; 3], a: &[Field; 3]) -> f64 {
     (0..3)
         .map(|c| {
             let (field, layout) = (&a[c], &layouts[c]);
@@ -97,7 +101,8 @@ fn combine(layouts: &[Layout; 3], a: f64, x: &[Field; 3], b: f64, y: &mut [Field
 
 /// Solves $A e = r$ for the correction of `x`: on entry `residual` holds $b - A x_0$; on return
 /// `x` is updated and `residual` holds the final residual. Stops when
-/// $\max|r| \le$ `tolerance` or after `max_iterations`; `cycles` in the stats counts iterations.
+/// `system.norm(r)` $\le$ `tolerance`, after `max_iterations`, or when round-off stalls the iteration
+/// ($r\cdot z \le 0$ or $p\cdot Ap \le 0$); `cycles` in the stats counts iterations.
 pub fn conjugate_gradient(
     system: &mut impl KrylovSystem,
     x: &mut [Field; 3],
@@ -107,7 +112,7 @@ pub fn conjugate_gradient(
     max_iterations: usize,
 ) -> SolveStats {
     let layouts = *system.layouts();
-    let initial = max_abs(&layouts, residual);
+    let initial = system.norm(residual);
     let mut stats = SolveStats {
         cycles: 0,
         initial_residual: initial,
@@ -131,7 +136,7 @@ pub fn conjugate_gradient(
         combine(&layouts, alpha, p, 1.0, x);
         combine(&layouts, -alpha, q, 1.0, residual);
         stats.cycles += 1;
-        stats.final_residual = max_abs(&layouts, residual);
+        stats.final_residual = system.norm(residual);
         if stats.final_residual <= tolerance {
             stats.converged = true;
             break;
@@ -140,6 +145,10 @@ pub fn conjugate_gradient(
         // r_{k+1} - r_k = -α q.
         let beta = -alpha * dot(&layouts, z, q) / rho;
         rho = dot(&layouts, residual, z);
+        if rho.is_nan() || rho <= 0.0 {
+            // Round-off has used up the iteration (r·M⁻¹r must be positive): stop, unconverged.
+            break;
+        }
         combine(&layouts, 1.0, z, beta, p);
     }
     stats

@@ -52,6 +52,118 @@ pub struct DiffusionOperator {
     bc: [[AxisBc; 2]; 3],
     sigma: f64,
     has_dirichlet: bool,
+    /// The Cholesky factor of the coarsest level (absent when it is singular).
+    coarsest: Option<DenseCholesky>,
+}
+
+/// A dense Cholesky factor $L L^{\mathsf T}$ of the coarsest level's matrix, over its unknowns
+/// in linear-index order. The coarsest level has at most $7^3$ unknowns, and Gauss–Seidel alone
+/// cannot solve it when a stiff region is tied to the walls only by soft links (its slowest
+/// mode then converges at a rate $1 - k_\text{soft}/k_\text{stiff}$).
+#[derive(Debug, Clone)]
+struct DenseCholesky {
+    /// Linear indices of the unknowns.
+    points: Vec<usize>,
+    /// Row-major lower factor.
+    lower: Vec<f64>,
+}
+
+impl DenseCholesky {
+    /// Factors the level's matrix; `None` if it is not positive definite.
+    fn new(level: &Level) -> Option<Self> {
+        let dims = level.diagonal.dims;
+        let s = [1, dims[0], dims[0] * dims[1]];
+        let mut points = Vec::new();
+        let layout = &level.layout;
+        for k in layout.range[2].0..=layout.range[2].1 {
+            for j in layout.range[1].0..=layout.range[1].1 {
+                for i in layout.range[0].0..=layout.range[0].1 {
+                    points.push(level.diagonal.index(i, j, k));
+                }
+            }
+        }
+        let m = points.len();
+        let position = |n: usize| points.binary_search(&n).ok();
+        let mut a = vec![0.0; m * m];
+        for (row, &n) in points.iter().enumerate() {
+            a[row * m + row] += level.diagonal.data[n];
+            for (plus, stride) in level.plus.iter().zip(s) {
+                // The neighbour may be a periodic ghost: map it to its image.
+                for (neighbour, weight) in [
+                    (n + stride, plus.data[n]),
+                    (n - stride, plus.data[n - stride]),
+                ] {
+                    if weight == 0.0 {
+                        continue;
+                    }
+                    let image = periodic_image(neighbour, dims, &layout.periodic);
+                    if let Some(col) = position(image) {
+                        a[row * m + col] -= weight;
+                    }
+                }
+            }
+        }
+        for j in 0..m {
+            let mut d = a[j * m + j];
+            for p in 0..j {
+                d -= a[j * m + p] * a[j * m + p];
+            }
+            if d.is_nan() || d <= 0.0 {
+                return None;
+            }
+            let d = d.sqrt();
+            a[j * m + j] = d;
+            for i in j + 1..m {
+                let mut v = a[i * m + j];
+                for p in 0..j {
+                    v -= a[i * m + p] * a[j * m + p];
+                }
+                a[i * m + j] = v / d;
+            }
+        }
+        Some(DenseCholesky { points, lower: a })
+    }
+
+    fn solve(&self, x: &mut Field, b: &Field) {
+        let m = self.points.len();
+        let l = &self.lower;
+        let mut y: Vec<f64> = self.points.iter().map(|&n| b.data[n]).collect();
+        for i in 0..m {
+            for p in 0..i {
+                y[i] -= l[i * m + p] * y[p];
+            }
+            y[i] /= l[i * m + i];
+        }
+        for i in (0..m).rev() {
+            for p in i + 1..m {
+                y[i] -= l[p * m + i] * y[p];
+            }
+            y[i] /= l[i * m + i];
+        }
+        for (&n, v) in self.points.iter().zip(y) {
+            x.data[n] = v;
+        }
+    }
+}
+
+/// The unknown that a padded linear index stands for (periodic ghosts map to their images).
+fn periodic_image(n: usize, dims: [usize; 3], periodic: &[bool; 3]) -> usize {
+    let mut index = [
+        n % dims[0],
+        (n / dims[0]) % dims[1],
+        n / (dims[0] * dims[1]),
+    ];
+    for a in 0..3 {
+        let cells = dims[a] - 2;
+        if periodic[a] {
+            if index[a] == 0 {
+                index[a] = cells;
+            } else if index[a] == cells + 1 {
+                index[a] = 1;
+            }
+        }
+    }
+    index[0] + dims[0] * (index[1] + dims[1] * index[2])
 }
 
 /// Where the links along `axis` lie, for points of `centring`.
@@ -104,6 +216,7 @@ impl DiffusionOperator {
             bc,
             sigma: 0.0,
             has_dirichlet: bc.iter().flatten().any(|&b| b == AxisBc::Dirichlet),
+            coarsest: None,
         }
     }
 
@@ -125,6 +238,24 @@ impl DiffusionOperator {
                     .sum::<usize>()
             })
             .sum()
+    }
+
+    /// $\max |x_p / A_{pp}|$ over the finest unknowns: a residual expressed as the correction a
+    /// Jacobi step would make.
+    pub fn max_scaled(&self, x: &Field) -> f64 {
+        let level = &self.levels[0];
+        let (lo, hi) = level.layout.range[0];
+        max_rows(
+            level.layout.rows_j(),
+            level.layout.rows_k(),
+            level.layout.unknowns(),
+            |j, k| {
+                let row = x.index(0, j, k);
+                (row + lo..=row + hi)
+                    .map(|n| (x.data[n] / level.diagonal.data[n]).abs())
+                    .fold(0.0, f64::max)
+            },
+        )
     }
 
     /// The finest-level coefficient field of `axis`, to be filled at the link locations
@@ -155,6 +286,7 @@ impl DiffusionOperator {
             }
             assemble_level(level, &self.bc, sigma);
         }
+        self.coarsest = self.levels.last().and_then(DenseCholesky::new);
     }
 
     fn half_sweep(&self, level: usize, x: &mut Field, b: &Field, colour: usize) {
@@ -187,6 +319,104 @@ impl DiffusionOperator {
             },
         );
         wrap_periodic(x, &lv.ghosts);
+    }
+
+    /// The coarse indices and weights along `axis` of the correction at fine index `i` (linear
+    /// index `n`). Along a halved axis the weights make the prolonged correction piecewise
+    /// linear in the *resistance* $\int dx/k$ between the two nearest coarse points, the exact
+    /// interpolant of $\partial_a(k\,\partial_a e) = 0$: across a jump of $k$ the correction
+    /// bends where the flux stays continuous, instead of leaking the soft side's slope into the
+    /// stiff side (where linear interpolation leaves residuals $10^6$ times too large). For
+    /// constant $k$ these are the linear weights. A tap on a wall is dropped (zero correction),
+    /// a tap beyond a free-slip wall folds onto the near point.
+    fn prolongation_taps(
+        &self,
+        fine_level: usize,
+        axis: usize,
+        i: usize,
+        n: usize,
+    ) -> [(usize, f64); 2] {
+        let lv = &self.levels[fine_level];
+        let layout = &lv.layout;
+        if !lv.halved_below[axis] {
+            return [(i, 1.0), (i, 0.0)];
+        }
+        let nf = layout.cells[axis];
+        let nc = nf / 2;
+        let periodic = layout.periodic[axis];
+        let k = &lv.coefficients[axis];
+        let stride = k.stride(axis);
+        // The link coefficient at padded link index `m` along the axis, for this point's row.
+        let link = |m: isize| -> f64 {
+            let m = if periodic {
+                (m + nf as isize - 1).rem_euclid(nf as isize) + 1
+            } else {
+                m.clamp(0, nf as isize + 1)
+            };
+            k.data[n - i * stride + m as usize * stride]
+        };
+        let wrap = |c: usize| {
+            if c == 0 {
+                nc
+            } else if c == nc + 1 {
+                1
+            } else {
+                c
+            }
+        };
+        let i_s = i as isize;
+        match layout.centring[axis] {
+            Centring::Cell => {
+                let c = i.div_ceil(2);
+                let (r_near, r_far, far, side) = if i % 2 == 1 {
+                    (
+                        0.5 / link(i_s),
+                        1.0 / link(i_s - 1) + 0.5 / link(i_s - 2),
+                        c - 1,
+                        0,
+                    )
+                } else {
+                    (
+                        0.5 / link(i_s - 1),
+                        1.0 / link(i_s) + 0.5 / link(i_s + 1),
+                        c + 1,
+                        1,
+                    )
+                };
+                let beyond = !periodic && (far == 0 || far == nc + 1);
+                if beyond {
+                    // Only the wall half-link lies between the point and the wall.
+                    let r_wall = if side == 0 {
+                        0.5 / link(i_s - 1)
+                    } else {
+                        0.5 / link(i_s)
+                    };
+                    return match self.bc[axis][side] {
+                        AxisBc::Dirichlet => [(c, r_wall / (r_near + r_wall)), (c, 0.0)],
+                        _ => [(c, 1.0), (c, 0.0)],
+                    };
+                }
+                let total = r_near + r_far;
+                [(c, r_far / total), (wrap(far), r_near / total)]
+            }
+            Centring::Node => {
+                if i % 2 == 0 {
+                    return [(i / 2, 1.0), (i / 2, 0.0)];
+                }
+                let (left, right) = ((i - 1) / 2, i.div_ceil(2));
+                let (r_left, r_right) = (1.0 / link(i_s), 1.0 / link(i_s + 1));
+                let total = r_left + r_right;
+                let mut taps = [(left, r_right / total), (right, r_left / total)];
+                for (tap, node) in taps.iter_mut().zip([left, right]) {
+                    if periodic {
+                        tap.0 = wrap(node);
+                    } else if node == 0 || node == nc {
+                        *tap = (1, 0.0);
+                    }
+                }
+                taps
+            }
+        }
     }
 
     fn transfer(&self, fine_level: usize) -> &[AxisTransfer; 3] {
@@ -386,6 +616,11 @@ impl MultigridOperator for DiffusionOperator {
 
     fn solve_coarsest(&self, x: &mut Field, b: &Field) {
         let level = self.levels.len() - 1;
+        if let Some(factor) = &self.coarsest {
+            factor.solve(x, b);
+            wrap_periodic(x, &self.levels[level].ghosts);
+            return;
+        }
         let longest = *self.levels[level].layout.cells.iter().max().unwrap_or(&1);
         let pairs = (2 * longest * longest).clamp(10, 1000);
         for _ in 0..pairs {
@@ -410,16 +645,33 @@ impl MultigridOperator for DiffusionOperator {
     }
 
     fn prolong_add(&self, fine_level: usize, coarse: &Field, fine: &mut Field) {
-        let t = self.transfer(fine_level);
-        let layout = &self.levels[fine_level].layout;
-        apply_transfer(
-            coarse,
-            fine,
-            layout,
-            [&t[0].prolong, &t[1].prolong, &t[2].prolong],
-            true,
-        );
-        wrap_periodic(fine, &self.levels[fine_level].ghosts);
+        let lv = &self.levels[fine_level];
+        let layout = lv.layout;
+        let dims = fine.dims;
+        let fs = SharedMut::new(&mut fine.data);
+        for_each_point(dims, layout.range, |n| {
+            let index = [
+                n % dims[0],
+                (n / dims[0]) % dims[1],
+                n / (dims[0] * dims[1]),
+            ];
+            let taps: [[(usize, f64); 2]; 3] =
+                std::array::from_fn(|a| self.prolongation_taps(fine_level, a, index[a], n));
+            let mut correction = 0.0;
+            for &(ci, wi) in &taps[0] {
+                for &(cj, wj) in &taps[1] {
+                    for &(ck, wk) in &taps[2] {
+                        let weight = wi * wj * wk;
+                        if weight != 0.0 {
+                            correction += weight * coarse.at(ci, cj, ck);
+                        }
+                    }
+                }
+            }
+            // SAFETY: every point is written by exactly one task.
+            unsafe { fs.set(n, fs.get(n) + correction) };
+        });
+        wrap_periodic(fine, &lv.ghosts);
     }
 
     fn is_singular(&self) -> bool {
@@ -437,5 +689,72 @@ impl MultigridOperator for DiffusionOperator {
             fs.set(n, fs.get(n) - mean)
         });
         wrap_periodic(field, &lv.ghosts);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::solvers::{Multigrid, MultigridSettings};
+
+    /// V-cycle convergence factor on a cube of `n` cells, Dirichlet on y, periodic x and z,
+    /// for a cell-centred layout with coefficient `k(y)` along every axis.
+    fn factor(n: usize, k: impl Fn(f64) -> f64, sigma: f64) -> f64 {
+        let layout = Layout::new([n; 3], [Centring::Cell; 3], [true, false, true]);
+        let bc = [
+            [AxisBc::Periodic; 2],
+            [AxisBc::Dirichlet; 2],
+            [AxisBc::Periodic; 2],
+        ];
+        let h = 1.0 / n as f64;
+        let mut op = DiffusionOperator::new(layout, [h; 3], bc);
+        for a in 0..3 {
+            let field = op.coefficients_mut(a);
+            for kk in 0..n + 2 {
+                for j in 0..n + 2 {
+                    for i in 0..n + 2 {
+                        // Links along y lie on nodes (y = j h), the others at centres.
+                        let y = if a == 1 {
+                            j as f64 * h
+                        } else {
+                            (j as f64 - 0.5) * h
+                        };
+                        field.set(i, j, kk, k(y));
+                    }
+                }
+            }
+        }
+        op.assemble(sigma);
+        let mut mg = Multigrid::new(
+            &op,
+            MultigridSettings {
+                max_cycles: 12,
+                ..MultigridSettings::default()
+            },
+        );
+        let mut b = Field::zeros([n; 3]);
+        let mut seed = 12345u64;
+        for v in b.data.iter_mut() {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            *v = (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+        }
+        let mut x = Field::zeros([n; 3]);
+        let stats = mg.solve(&op, &mut x, &mut b, 0.0);
+        stats.convergence_factor()
+    }
+
+    #[test]
+    fn constant_coefficient_v_cycle_reduces_the_residual_tenfold() {
+        let rho = factor(32, |_| 1.0, 0.0);
+        assert!(rho < 0.15, "factor {rho}");
+    }
+
+    #[test]
+    fn layered_contrast_of_a_million_keeps_the_v_cycle_factor_below_a_quarter() {
+        let rho = factor(32, |y| if (y - 0.5).abs() < 0.25 { 1e6 } else { 1.0 }, 0.0);
+        println!("layered 1e6 factor {rho}");
+        assert!(rho < 0.25, "factor {rho}");
     }
 }

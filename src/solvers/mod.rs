@@ -15,7 +15,7 @@ mod multigrid;
 mod stencil;
 mod transfer;
 
-pub use conjugate_gradient::{conjugate_gradient, KrylovSystem, KrylovWork};
+pub use conjugate_gradient::{conjugate_gradient, max_abs, KrylovSystem, KrylovWork};
 pub use diffusion::DiffusionOperator;
 pub use hierarchy::coarsening_sequence;
 pub use multigrid::{Multigrid, MultigridOperator, MultigridSettings, SolveStats, SweepOrder};

@@ -6,11 +6,17 @@ mod cavity;
 mod channel;
 mod multigrid;
 mod taylor_green;
+mod yield_stress;
 
 pub use cavity::{ghia_re1000_centreline, ghia_re100_centreline, GHIA_RE1000_U, GHIA_RE100_U};
 pub use channel::{couette_profile, free_slip_half_channel, poiseuille_profile};
 pub use multigrid::{multigrid_neumann_64, multigrid_periodic_64, projection_divergence};
 pub use taylor_green::{taylor_green_spatial_order, taylor_green_temporal_order};
+pub use yield_stress::{
+    bingham_arrest_and_startup, bingham_contrast_1e6, bingham_couette_linear, hb_poiseuille,
+    hb_poiseuille_flow_rate, hb_poiseuille_plug_width, hb_poiseuille_profile,
+    hb_regularisation_error, power_law_poiseuille_order, steady_channel, HbErrors, HbPoiseuille,
+};
 
 use serde::Serialize;
 
@@ -96,6 +102,54 @@ pub fn registry() -> Vec<Case> {
             quick: true,
             summary: "half channel with a free-slip plane, max error vs parabola (≤ 0.1 %)",
             run: free_slip_half_channel,
+        },
+        Case {
+            name: "hb_poiseuille_profile",
+            quick: true,
+            summary: "HB plane Poiseuille, n = 0.5, 1, 1.5, plug 0.2, 0.5, 32 cells (≤ 1 %)",
+            run: hb_poiseuille_profile,
+        },
+        Case {
+            name: "hb_poiseuille_plug_width",
+            quick: true,
+            summary: "HB plane Poiseuille, plug half-width from |τ| > τ_y (within one cell)",
+            run: hb_poiseuille_plug_width,
+        },
+        Case {
+            name: "hb_poiseuille_flow_rate",
+            quick: true,
+            summary: "HB plane Poiseuille, flow rate of the six cases (≤ 1 %)",
+            run: hb_poiseuille_flow_rate,
+        },
+        Case {
+            name: "power_law_poiseuille_order",
+            quick: true,
+            summary: "power-law (n = 0.5) Poiseuille, observed order 32 → 128 cells (≥ 1.8)",
+            run: power_law_poiseuille_order,
+        },
+        Case {
+            name: "bingham_couette_linear",
+            quick: true,
+            summary: "Bingham plane Couette flow: linear profile, every cell yielded",
+            run: bingham_couette_linear,
+        },
+        Case {
+            name: "bingham_arrest_and_startup",
+            quick: true,
+            summary: "Bingham channel stays at creeping speed below τ_y, flows above it",
+            run: bingham_arrest_and_startup,
+        },
+        Case {
+            name: "bingham_contrast_1e6",
+            quick: false,
+            summary: "3-D Bingham channel, viscosity contrast > 1e6: steady, ≤ 100 CG per step",
+            run: bingham_contrast_1e6,
+        },
+        Case {
+            name: "hb_regularisation_error",
+            quick: false,
+            summary: "Bingham Poiseuille regularisation error vs §5.4 table (within 20 %)",
+            run: hb_regularisation_error,
         },
         Case {
             name: "ghia_re100_centreline",

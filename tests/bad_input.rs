@@ -148,6 +148,93 @@ fn malformed_case_files_exit_2_with_a_one_line_message_naming_the_key() {
     }
 }
 
+/// (what is wrong, the `[fluid.rheology]` table that replaces `viscosity = 0.01`, the key named)
+const RHEOLOGY_CASES: &[(&str, &str, &str)] = &[
+    (
+        "negative yield stress",
+        "model = \"bingham\"\nyield_stress = -1.0\nplastic_viscosity = 0.1\nregularisation = \"papanastasiou\"\nexponent = 100.0",
+        "fluid.rheology.yield_stress must be ≥ 0",
+    ),
+    (
+        "flow index zero",
+        "model = \"herschel-bulkley\"\nyield_stress = 1.0\nconsistency = 0.1\nflow_index = 0.0\nregularisation = \"papanastasiou\"\nexponent = 100.0",
+        "fluid.rheology.flow_index must be > 0",
+    ),
+    (
+        "papanastasiou exponent zero (unbounded viscosity)",
+        "model = \"bingham\"\nyield_stress = 1.0\nplastic_viscosity = 0.1\nregularisation = \"papanastasiou\"\nexponent = 0.0",
+        "fluid.rheology.exponent must be > 0",
+    ),
+    (
+        "plateau below the plastic viscosity",
+        "model = \"bingham\"\nyield_stress = 1.0\nplastic_viscosity = 0.1\nregularisation = \"bi-viscosity\"\nplateau_viscosity = 0.05",
+        "fluid.rheology.plateau_viscosity",
+    ),
+    (
+        "negative Bercovier–Engelman epsilon",
+        "model = \"bingham\"\nyield_stress = 1.0\nplastic_viscosity = 0.1\nregularisation = \"bercovier-engelman\"\nepsilon = -1e-3",
+        "fluid.rheology.epsilon must be > 0",
+    ),
+    (
+        "yield-stress model without a regularisation",
+        "model = \"bingham\"\nyield_stress = 1.0\nplastic_viscosity = 0.1",
+        "fluid.rheology.regularisation",
+    ),
+    (
+        "parameter of another regularisation",
+        "model = \"bingham\"\nyield_stress = 1.0\nplastic_viscosity = 0.1\nregularisation = \"papanastasiou\"\nexponent = 100.0\nepsilon = 1e-3",
+        "fluid.rheology.epsilon",
+    ),
+    (
+        "unknown model",
+        "model = \"casson\"",
+        "fluid.rheology.model",
+    ),
+    (
+        "power law without a shear-rate floor",
+        "model = \"power-law\"\nconsistency = 0.1\nflow_index = 0.5",
+        "fluid.rheology.minimum_shear_rate",
+    ),
+    (
+        "misspelt rheology key",
+        "model = \"newtonian\"\nviscocity = 0.01",
+        "fluid.rheology.viscocity",
+    ),
+];
+
+#[test]
+fn meaningless_rheology_exits_2_naming_the_key() {
+    let dir = tempfile::tempdir().unwrap();
+    for (i, (what, table, expected)) in RHEOLOGY_CASES.iter().enumerate() {
+        let text = SMALL_CAVITY.replacen(
+            "viscosity = 0.01",
+            &format!("\n[fluid.rheology]\n{table}"),
+            1,
+        );
+        let name = format!("rheology_{i:02}.toml");
+        std::fs::write(dir.path().join(&name), text).unwrap();
+        let out = settle(&["run", &name, "--out", &format!("out_{i:02}")], dir.path());
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{what}: {stderr}");
+        assert_eq!(stderr.lines().count(), 1, "{what}: {stderr}");
+        assert!(stderr.contains(expected), "{what}: expected `{expected}` in: {stderr}");
+    }
+}
+
+#[test]
+fn viscosity_and_a_rheology_table_together_exit_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = SMALL_CAVITY.replacen(
+        "viscosity = 0.01",
+        "viscosity = 0.01\n\n[fluid.rheology]\nmodel = \"newtonian\"\nviscosity = 0.01",
+        1,
+    );
+    std::fs::write(dir.path().join("both.toml"), text).unwrap();
+    let out = settle(&["run", "both.toml"], dir.path());
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("fluid.viscosity must be left out"));
+}
+
 #[test]
 fn a_missing_case_file_exits_2() {
     let dir = tempfile::tempdir().unwrap();

@@ -44,7 +44,7 @@ fn a_run_writes_the_resolved_case_the_series_and_snapshots() {
     let header = lines.next().unwrap();
     assert_eq!(
         header,
-        "step,time,dt,kinetic_energy,max_divergence,max_divergence_dt,cfl,pressure_cycles,pressure_residual,viscous_iterations,viscous_residual,wall_time"
+        "step,time,dt,kinetic_energy,max_divergence,max_divergence_dt,cfl,pressure_cycles,pressure_residual,pressure_converged,viscous_iterations,viscous_residual,viscous_converged,yielded_volume,min_viscosity,max_viscosity,wall_time"
     );
     let rows: Vec<Vec<f64>> = lines
         .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
@@ -114,6 +114,50 @@ fn the_bundled_example_is_a_valid_case() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/sweeps/examples/cavity.toml");
     let case = Case::load(std::path::Path::new(path)).unwrap();
     assert_eq!(case.grid.cells, [64, 64, 1]);
+}
+
+/// The bundled Bingham channel (VALIDATION.md §5.1): runs to a steady state, its plug moves at the
+/// the rms speed it should, the yielded mask and viscosity are in the snapshots, and the
+/// yielded volume in the series is the exact one within one cell on each side of each yield surface.
+#[test]
+fn the_bingham_channel_example_flows_with_a_plug() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/sweeps/examples/bingham_channel.toml");
+    let out = settle(&["run", path, "--out", "bingham"], dir.path());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let run = dir.path().join("bingham");
+    let series = std::fs::read_to_string(run.join("timeseries.csv")).unwrap();
+    let header: Vec<&str> = series.lines().next().unwrap().split(',').collect();
+    let last: Vec<f64> = series
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let column = |name: &str| last[header.iter().position(|h| *h == name).unwrap()];
+    // 32 cells of 0.625 mm; the plug |η| < 3 mm covers 9.6 cells of the 32.
+    let volume = 0.0025 * 0.02 * 0.000625;
+    let cell = volume / 32.0;
+    let exact_yielded = 0.7 * volume;
+    assert!(
+        (column("yielded_volume") - exact_yielded).abs() <= 2.0 * cell,
+        "yielded volume {} vs {exact_yielded}",
+        column("yielded_volume")
+    );
+    assert!(column("max_viscosity") / column("min_viscosity") > 100.0);
+    let vtr = std::fs::read(run.join("fields/step_00000000.vtr")).unwrap();
+    let vtr = String::from_utf8_lossy(&vtr);
+    for name in ["shear_rate", "viscosity", "stress_invariant", "yielded"] {
+        assert!(vtr.contains(&format!("Name=\"{name}\"")), "{name} missing");
+    }
+    // The resolved case reads back as the same Bingham fluid.
+    let case = Case::load(&run.join("case.toml")).unwrap();
+    assert_eq!(case.fluid.rheology.name(), "bingham");
+    // The rms speed lies below the exact plug speed G (h − y0)²/(2μ_p) and above half of it.
+    let exact_plug = 3333.3333333333335 * 0.007f64.powi(2) / 2.0;
+    let rms = (2.0 * column("kinetic_energy") / 1000.0 / volume).sqrt();
+    assert!(rms < exact_plug && rms > 0.5 * exact_plug, "rms {rms} vs plug {exact_plug}");
 }
 
 #[test]

@@ -78,7 +78,8 @@ fn linear_field_round_trips_through_vtk() {
     }
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("linear.vtr");
-    settle::run::write_fields(&path, &grid, &velocity, &pressure).unwrap();
+    let water = settle::rheology::Rheology::Newtonian { viscosity: 1e-3 };
+    settle::run::write_fields(&path, &grid, &velocity, &pressure, &water).unwrap();
     python("linear", &[path.to_str().unwrap()]);
 }
 

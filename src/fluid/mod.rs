@@ -16,6 +16,7 @@ mod step;
 mod strain_rate;
 mod timestep;
 mod viscous;
+mod yield_diagnostics;
 
 pub use advection::advection;
 pub use coupled_viscous::CoupledViscous;
@@ -29,3 +30,4 @@ pub use step::{
 pub use strain_rate::{centre_box, edge_axes, edge_box, edge_layout, StaggeredScalar, StrainRate};
 pub use timestep::cfl_time_step;
 pub use viscous::Viscous;
+pub use yield_diagnostics::{YieldDiagnostics, YieldSummary};

@@ -25,10 +25,23 @@ pub struct SeriesRow {
     pub pressure_cycles: usize,
     /// Final max-norm residual of the pressure solve [Pa/m²].
     pub pressure_residual: f64,
-    /// V-cycles of the three viscous solves together.
+    /// Whether the pressure solve reached its tolerance (1) or not (0).
+    #[serde(serialize_with = "as_flag")]
+    pub pressure_converged: bool,
+    /// The viscous solve: V-cycles of the three component solves together (Newtonian), or
+    /// conjugate-gradient iterations of the coupled solve (each one V-cycle per component).
     pub viscous_iterations: usize,
-    /// Largest final max-norm residual of the viscous solves [m/s²].
+    /// Its final residual: the largest max-norm residual of the component solves [m/s²]
+    /// (Newtonian), or the Jacobi-scaled max-norm residual of the coupled solve [m/s].
     pub viscous_residual: f64,
+    /// Whether the viscous solve reached its tolerance (1) or not (0).
+    #[serde(serialize_with = "as_flag")]
+    pub viscous_converged: bool,
+    /// Volume where $|\tau| > \tau_y$ [m³].
+    pub yielded_volume: f64,
+    /// Smallest and largest apparent viscosity at the cell centres [Pa s].
+    pub min_viscosity: f64,
+    pub max_viscosity: f64,
     /// Wall time since the run started [s].
     pub wall_time: f64,
 }
@@ -72,7 +85,7 @@ impl TimeSeries {
     }
 }
 
-const HEADER: [&str; 12] = [
+const HEADER: [&str; 17] = [
     "step",
     "time",
     "dt",
@@ -82,7 +95,16 @@ const HEADER: [&str; 12] = [
     "cfl",
     "pressure_cycles",
     "pressure_residual",
+    "pressure_converged",
     "viscous_iterations",
     "viscous_residual",
+    "viscous_converged",
+    "yielded_volume",
+    "min_viscosity",
+    "max_viscosity",
     "wall_time",
 ];
+
+fn as_flag<S: serde::Serializer>(value: &bool, serializer: S) -> Result<S::Ok, S::Error> {
+    serializer.serialize_u8(u8::from(*value))
+}

@@ -16,6 +16,7 @@ pub use snapshot::{write_fields, Snapshots};
 use crate::config::{Case, CaseError, StepControl, StopControl};
 use crate::fluid::{
     cfl_number, kinetic_energy, max_divergence, FluidSolver, FluidState, StepStats,
+    YieldDiagnostics,
 };
 use crate::grid::Field;
 use crate::io::{write_atomic, SeriesRow, TimeSeries};
@@ -125,7 +126,7 @@ pub fn run_case(
     let mut series = TimeSeries::new(series_path.clone());
     let fields_dir = out.join("fields");
     snapshots
-        .write_state(&grid, &state)
+        .write_state(&grid, &state, &case.fluid.rheology)
         .map_err(io_error(&fields_dir))?;
     let limits = HealthLimits {
         max_cfl: case.health.max_cfl,
@@ -142,6 +143,7 @@ pub fn run_case(
     } else {
         f64::INFINITY
     };
+    let mut yield_fields = YieldDiagnostics::new(&grid);
     let mut warned_unconverged = false;
     let mut last_progress = Instant::now();
 
@@ -173,8 +175,8 @@ pub fn run_case(
         if !warned_unconverged && !converged {
             warned_unconverged = true;
             progress(&format!(
-                "warning: a solve did not converge in {} V-cycles at step {} (pressure residual {:.3e}); see timeseries.csv",
-                case.solver.max_cycles, state.step, stats.pressure.final_residual
+                "warning: a solve did not converge at step {} (pressure: {} V-cycles, residual {:.3e}; viscous: {} iterations, residual {:.3e}); see the *_converged columns of timeseries.csv",
+                state.step, stats.pressure.cycles, stats.pressure.final_residual, stats.viscous.cycles, stats.viscous.final_residual
             ));
         }
 
@@ -188,9 +190,15 @@ pub fn run_case(
         if health_due {
             if let Err(failure) = check_health(&grid, &state.velocity, dt, &limits) {
                 let saved = fields_dir.join("last_good.vtr");
-                write_fields(&saved, &grid, &last_good.velocity, &last_good.pressure)
+                write_fields(
+                    &saved,
+                    &grid,
+                    &last_good.velocity,
+                    &last_good.pressure,
+                    &case.fluid.rheology,
+                )
                     .map_err(io_error(&saved))?;
-                series.push(row(&solver, &state, &stats, started));
+                series.push(row(&solver, &state, &stats, started, &mut yield_fields));
                 series.flush().map_err(io_error(&series_path))?;
                 return Err(RunError::Diverged {
                     step: state.step,
@@ -205,7 +213,7 @@ pub fn run_case(
             last_good.step = state.step;
         }
         if series_due || steady {
-            series.push(row(&solver, &state, &stats, started));
+            series.push(row(&solver, &state, &stats, started, &mut yield_fields));
             if series.rows().len() % 200 == 0 {
                 series.flush().map_err(io_error(&series_path))?;
             }
@@ -213,7 +221,7 @@ pub fn run_case(
         let snapshot_due = state.time >= next_snapshot * (1.0 - 1e-12);
         if snapshot_due {
             snapshots
-                .write_state(&grid, &state)
+                .write_state(&grid, &state, &case.fluid.rheology)
                 .map_err(io_error(&fields_dir))?;
             series.flush().map_err(io_error(&series_path))?;
             while next_snapshot <= state.time * (1.0 + 1e-12) {
@@ -235,7 +243,7 @@ pub fn run_case(
         }
     };
     snapshots
-        .write_state(&grid, &state)
+        .write_state(&grid, &state, &case.fluid.rheology)
         .map_err(io_error(&fields_dir))?;
     series.flush().map_err(io_error(&series_path))?;
     Ok(RunReport {
@@ -248,9 +256,16 @@ pub fn run_case(
     })
 }
 
-fn row(solver: &FluidSolver, state: &FluidState, stats: &StepStats, started: Instant) -> SeriesRow {
+fn row(
+    solver: &FluidSolver,
+    state: &FluidState,
+    stats: &StepStats,
+    started: Instant,
+    yield_fields: &mut YieldDiagnostics,
+) -> SeriesRow {
     let grid = &solver.grid;
     let divergence = max_divergence(grid, &state.velocity);
+    let summary = yield_fields.compute(grid, &state.velocity, &solver.properties.rheology);
     SeriesRow {
         step: state.step,
         time: state.time,
@@ -261,8 +276,13 @@ fn row(solver: &FluidSolver, state: &FluidState, stats: &StepStats, started: Ins
         cfl: cfl_number(grid, &state.velocity, stats.dt),
         pressure_cycles: stats.pressure.cycles,
         pressure_residual: stats.pressure.final_residual,
+        pressure_converged: stats.pressure.converged,
         viscous_iterations: stats.viscous.cycles,
         viscous_residual: stats.viscous.final_residual,
+        viscous_converged: stats.viscous.converged,
+        yielded_volume: summary.yielded_volume,
+        min_viscosity: summary.min_viscosity,
+        max_viscosity: summary.max_viscosity,
         wall_time: started.elapsed().as_secs_f64(),
     }
 }

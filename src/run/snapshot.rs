@@ -1,7 +1,10 @@
-//! Field snapshots: cell-centred velocity $\bar u_c = \tfrac12(u_c|_- + u_c|_+)$, pressure and
-//! divergence, as a VTK rectilinear grid, and the `.pvd` index of all snapshots.
+//! Field snapshots: cell-centred velocity $\bar u_c = \tfrac12(u_c|_- + u_c|_+)$, pressure,
+//! divergence and the yield diagnostics of `fluid::YieldDiagnostics` (strain-rate magnitude,
+//! apparent viscosity, stress invariant $|\tau|$, yielded mask $|\tau| > \tau_y$), as a VTK
+//! rectilinear grid, and the `.pvd` index of all snapshots.
 
-use crate::fluid::{divergence_field, FluidState};
+use crate::fluid::{divergence_field, FluidState, YieldDiagnostics};
+use crate::rheology::Rheology;
 use crate::grid::{Field, Grid};
 use crate::io::{write_pvd, write_rectilinear, CellArray};
 use std::path::{Path, PathBuf};
@@ -24,7 +27,12 @@ impl Snapshots {
     }
 
     /// Writes the state's fields and rewrites the index, unless this step is already written.
-    pub fn write_state(&mut self, grid: &Grid, state: &FluidState) -> std::io::Result<()> {
+    pub fn write_state(
+        &mut self,
+        grid: &Grid,
+        state: &FluidState,
+        law: &Rheology,
+    ) -> std::io::Result<()> {
         if self.last_step == Some(state.step) {
             return Ok(());
         }
@@ -34,6 +42,7 @@ impl Snapshots {
             grid,
             &state.velocity,
             &state.pressure,
+            law,
         )?;
         self.entries.push((state.time, relative));
         self.last_step = Some(state.step);
@@ -41,13 +50,30 @@ impl Snapshots {
     }
 }
 
-/// Writes one `.vtr` file of the cell-centred fields.
+/// Writes one `.vtr` file of the cell-centred fields (`velocity` with its ghosts filled).
 pub fn write_fields(
     path: &Path,
     grid: &Grid,
     velocity: &[Field; 3],
     pressure: &Field,
+    law: &Rheology,
 ) -> std::io::Result<()> {
+    let mut yield_fields = YieldDiagnostics::new(grid);
+    yield_fields.compute(grid, velocity, law);
+    let interior = |field: &Field| -> Vec<f64> {
+        let mut values = Vec::with_capacity(grid.cell_count());
+        for k in 1..=grid.cells[2] {
+            for j in 1..=grid.cells[1] {
+                let row = field.index(0, j, k);
+                values.extend_from_slice(&field.data[row + 1..=row + grid.cells[0]]);
+            }
+        }
+        values
+    };
+    let shear_rate = interior(&yield_fields.shear_rate);
+    let viscosity = interior(&yield_fields.viscosity);
+    let stress = interior(&yield_fields.stress);
+    let yielded = interior(&yield_fields.yielded);
     let [nx, ny, nz] = grid.cells;
     let cells = nx * ny * nz;
     let mut divergence = Field::zeros(grid.cells);
@@ -86,6 +112,26 @@ pub fn write_fields(
                 name: "divergence",
                 components: 1,
                 values: &div,
+            },
+            CellArray {
+                name: "shear_rate",
+                components: 1,
+                values: &shear_rate,
+            },
+            CellArray {
+                name: "viscosity",
+                components: 1,
+                values: &viscosity,
+            },
+            CellArray {
+                name: "stress_invariant",
+                components: 1,
+                values: &stress,
+            },
+            CellArray {
+                name: "yielded",
+                components: 1,
+                values: &yielded,
             },
         ],
     )

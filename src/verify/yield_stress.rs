@@ -26,7 +26,7 @@
 //!   flows at the exact plug velocity.
 
 use super::Outcome;
-use crate::fluid::{FluidProperties, FluidSolver, FluidState, SolverSettings};
+use crate::fluid::{FluidProperties, FluidSolver, FluidState, SolverSettings, YieldDiagnostics};
 use crate::grid::{Boundary, Grid};
 use crate::rheology::{HerschelBulkley, PowerLaw, Regularisation, Rheology, ViscosityLaw};
 use std::sync::OnceLock;
@@ -172,13 +172,13 @@ pub fn hb_poiseuille(
     let h = grid.spacing[1];
     let (mut profile, mut flow) = (0.0f64, 0.0);
     let mut unyielded = 0usize;
-    let (shear_rate, _) = column_shear_stress(&run, &law);
+    let (_, stress) = column_shear_stress(&run, &Rheology::HerschelBulkley(law));
     for j in 1..=cells {
         let eta = grid.centre(1, j) - 1.0;
         let u = run.state.velocity[0].at(1, j, 1);
         profile = profile.max((u - exact.velocity(eta)).abs() / u_plug);
         flow += u * h;
-        if shear_rate[j - 1] * law.apparent_viscosity(shear_rate[j - 1]) <= exact.yield_stress {
+        if stress[j - 1] <= exact.yield_stress {
             unyielded += 1;
         }
     }
@@ -199,27 +199,15 @@ pub fn hb_poiseuille(
     }
 }
 
-/// The shear rate $|\partial_y u|$ at the cell centres of the column `i = 1, k = 1`, and the
-/// shear stress there.
-fn column_shear_stress(run: &ChannelRun, law: &impl ViscosityLaw) -> (Vec<f64>, Vec<f64>) {
+/// The shipped yield diagnostics (`fluid::YieldDiagnostics`) down the column `i = 1, k = 1`:
+/// strain-rate magnitude and stress invariant at the cell centres.
+fn column_shear_stress(run: &ChannelRun, law: &Rheology) -> (Vec<f64>, Vec<f64>) {
     let grid = &run.grid;
-    let u = &run.state.velocity[0];
-    let mut velocity = run.state.velocity.clone();
-    crate::grid::fill_velocity_ghosts(grid, &mut velocity);
-    let h = grid.spacing[1];
-    let rates: Vec<f64> = (1..=grid.cells[1])
-        .map(|j| {
-            let below = (velocity[0].at(1, j, 1) - velocity[0].at(1, j - 1, 1)) / h;
-            let above = (velocity[0].at(1, j + 1, 1) - velocity[0].at(1, j, 1)) / h;
-            let _ = u;
-            0.5 * (below + above).abs()
-        })
-        .collect();
-    let stresses = rates
-        .iter()
-        .map(|&g| g * law.apparent_viscosity(g))
-        .collect();
-    (rates, stresses)
+    let mut diagnostics = YieldDiagnostics::new(grid);
+    diagnostics.compute(grid, &run.state.velocity, law);
+    (1..=grid.cells[1])
+        .map(|j| (diagnostics.shear_rate.at(1, j, 1), diagnostics.stress.at(1, j, 1)))
+        .unzip()
 }
 
 /// The six Herschel–Bulkley Poiseuille runs of §5.1, computed once per process.
@@ -440,7 +428,7 @@ pub fn bingham_couette_linear() -> Outcome {
         1e-9,
         20_000,
     );
-    let (_, stress) = column_shear_stress(&run, &law);
+    let (_, stress) = column_shear_stress(&run, &Rheology::HerschelBulkley(law));
     let yielded = stress.iter().filter(|&&t| t > law.yield_stress).count();
     let error = (1..=cells)
         .map(|j| (run.state.velocity[0].at(1, j, 1) - run.grid.centre(1, j)).abs())
@@ -491,7 +479,7 @@ pub fn bingham_contrast_1e6() -> Outcome {
         1e-8 * u_plug,
         5_000,
     );
-    let (rates, _) = column_shear_stress(&run, &law);
+    let (rates, _) = column_shear_stress(&run, &Rheology::HerschelBulkley(law));
     let viscosities: Vec<f64> = rates.iter().map(|&g| law.apparent_viscosity(g)).collect();
     let contrast = viscosities.iter().cloned().fold(0.0, f64::max)
         / viscosities.iter().cloned().fold(f64::INFINITY, f64::min);

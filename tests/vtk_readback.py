@@ -37,6 +37,13 @@ def linear(path):
         assert abs(u[0] - cx) < 1e-12 and abs(u[1] - (10 + cy)) < 1e-12 and abs(u[2] - (100 + cz)) < 1e-12, (n, u)
         assert abs(a["pressure"][n] - (cx + 2 * cy + 3 * cz)) < 1e-12, (n, a["pressure"][n])
         assert abs(a["divergence"][n] - 3.0) < 1e-12, (n, a["divergence"][n])
+    # Newtonian water: constant viscosity, |τ| = μ γ̇, yielded wherever strained; the linear field
+    # (ghosts included) has D = I, so γ̇ = sqrt(2 D:D) = sqrt(6) in every cell.
+    assert (abs(a["viscosity"] - 1e-3) < 1e-15).all(), a["viscosity"]
+    assert (abs(a["stress_invariant"] - 1e-3 * a["shear_rate"]) < 1e-15).all()
+    assert set(a["yielded"]) <= {0.0, 1.0}
+    for n in range(len(centres)):
+        assert abs(a["shear_rate"][n] - 6 ** 0.5) < 1e-12, (n, a["shear_rate"][n])
     print(f"linear field: {len(centres)} cells match")
 
 
@@ -49,7 +56,7 @@ def pvd(path):
     for e in entries:
         grid = read(os.path.join(os.path.dirname(path), e.get("file")))
         a = arrays(grid)
-        assert set(a) == {"velocity", "pressure", "divergence"}, set(a)
+        assert set(a) == {"velocity", "pressure", "divergence", "shear_rate", "viscosity", "stress_invariant", "yielded"}, set(a)
         assert a["velocity"].shape == (grid.GetNumberOfCells(), 3)
     print(f"{len(entries)} snapshots open, times {times}")
 

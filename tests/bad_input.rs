@@ -217,7 +217,10 @@ fn meaningless_rheology_exits_2_naming_the_key() {
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{what}: {stderr}");
         assert_eq!(stderr.lines().count(), 1, "{what}: {stderr}");
-        assert!(stderr.contains(expected), "{what}: expected `{expected}` in: {stderr}");
+        assert!(
+            stderr.contains(expected),
+            "{what}: expected `{expected}` in: {stderr}"
+        );
     }
 }
 

@@ -73,14 +73,18 @@ fn hb_regularisation_error_falls_as_one_over_m() {
         flow_index: 1.0,
     };
     let error = |r| verify::hb_poiseuille(exact, r, 128).centre;
-    let papanastasiou = [100.0, 1000.0].map(|m| error(Regularisation::Papanastasiou { exponent: m }));
+    let papanastasiou =
+        [100.0, 1000.0].map(|m| error(Regularisation::Papanastasiou { exponent: m }));
     let bi_viscosity = [100.0, 1000.0].map(|mu0| {
         error(Regularisation::BiViscosity {
             plateau_viscosity: mu0,
         })
     });
     println!("Papanastasiou {papanastasiou:?}, bi-viscosity {bi_viscosity:?}");
-    assert!(papanastasiou[0] > 0.0 && bi_viscosity[0] > 0.0, "the plug moves too fast");
+    assert!(
+        papanastasiou[0] > 0.0 && bi_viscosity[0] > 0.0,
+        "the plug moves too fast"
+    );
     assert!(papanastasiou[0] / papanastasiou[1] > 8.0);
     assert!(bi_viscosity[0] / bi_viscosity[1] > 8.0);
 }

@@ -122,9 +122,16 @@ fn the_bundled_example_is_a_valid_case() {
 #[test]
 fn the_bingham_channel_example_flows_with_a_plug() {
     let dir = tempfile::tempdir().unwrap();
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/sweeps/examples/bingham_channel.toml");
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/sweeps/examples/bingham_channel.toml"
+    );
     let out = settle(&["run", path, "--out", "bingham"], dir.path());
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let run = dir.path().join("bingham");
     let series = std::fs::read_to_string(run.join("timeseries.csv")).unwrap();
     let header: Vec<&str> = series.lines().next().unwrap().split(',').collect();
@@ -157,7 +164,10 @@ fn the_bingham_channel_example_flows_with_a_plug() {
     // The rms speed lies below the exact plug speed G (h − y0)²/(2μ_p) and above half of it.
     let exact_plug = 3333.3333333333335 * 0.007f64.powi(2) / 2.0;
     let rms = (2.0 * column("kinetic_energy") / 1000.0 / volume).sqrt();
-    assert!(rms < exact_plug && rms > 0.5 * exact_plug, "rms {rms} vs plug {exact_plug}");
+    assert!(
+        rms < exact_plug && rms > 0.5 * exact_plug,
+        "rms {rms} vs plug {exact_plug}"
+    );
 }
 
 #[test]

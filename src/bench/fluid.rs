@@ -1,12 +1,20 @@
-//! `settle bench fluid`: the whole fluid step (advection, viscous solve, projection) on a 3-D
-//! lid-driven cavity, $n^3$ cells, $Re = 100$, CFL 0.5, default solver tolerances.
+//! `settle bench fluid` and `settle bench yield-stress`: the whole fluid step (advection,
+//! viscous solve, projection) on a 3-D lid-driven cavity, $n^3$ cells, $Re = U L \rho/\mu = 100$,
+//! CFL 0.5, default solver tolerances.
 //!
-//! Reports ns per cell per step, pressure V-cycles per step, the mean multigrid convergence
-//! factor $\exp\big(\sum \ln(r_\text{final}/r_\text{initial}) / \sum \text{cycles}\big)$ over the
-//! timed pressure solves, and bytes of storage per cell.
+//! The yield-stress case is the same cavity filled with a Bingham fluid, $\mu_p = 0.01$ Pa s and
+//! $Bi = \tau_y L/(\mu_p U) = 10$, regularised by bi-viscosity with $\mu_0 = C \mu_p$: the
+//! fluid far from the lid is unyielded at $\mu_0$, the sheared layer under the lid is at
+//! $\approx \mu_p$, so the viscosity spans the contrast $C$ (the measured range is reported).
+//! It is timed after the flow has developed for a few steps, and compared with the Newtonian
+//! step ($\mu = \mu_p$) on the same grid.
+//!
+//! Reports ns per cell per step, pressure V-cycles and viscous iterations per step, the mean
+//! multigrid convergence factor $\exp\big(\sum \ln(r_\text{final}/r_\text{initial}) / \sum
+//! \text{cycles}\big)$ over the timed pressure solves, and bytes of storage per cell.
 
 use crate::config::Case;
-use crate::fluid::{FluidSolver, FluidState};
+use crate::fluid::{FluidSolver, FluidState, YieldDiagnostics};
 use crate::grid::Field;
 use serde::Serialize;
 use std::time::Instant;
@@ -19,7 +27,10 @@ pub struct FluidBench {
     pub steps: usize,
     pub ns_per_cell_step: f64,
     pub pressure_cycles_per_step: f64,
-    pub viscous_cycles_per_step: f64,
+    /// V-cycles of the three component solves (Newtonian) or CG iterations (coupled solve).
+    pub viscous_iterations_per_step: f64,
+    /// Largest over smallest apparent viscosity at the end of the timed steps.
+    pub viscosity_contrast: f64,
     pub multigrid_factor: f64,
     pub bytes_per_cell: f64,
     /// Share of the step time in advection + right-hand side, viscous solve, projection.
@@ -28,8 +39,9 @@ pub struct FluidBench {
     pub seconds: f64,
 }
 
-/// The benchmark case as a case file, so it is validated like any other.
-fn cavity_case(n: usize, divergence_tolerance: f64) -> String {
+/// The benchmark case as a case file, so it is validated like any other; `fluid` is the
+/// viscosity key or the rheology table.
+fn cavity_case(n: usize, divergence_tolerance: f64, fluid: &str) -> String {
     let h = 1.0 / n as f64;
     format!(
         r#"
@@ -45,7 +57,7 @@ z_min = "wall"
 z_max = "wall"
 [fluid]
 density = 1.0
-viscosity = 0.01
+{fluid}
 [time]
 steps = 1
 cfl = 0.5
@@ -56,14 +68,43 @@ divergence_tolerance = {divergence_tolerance:e}
     )
 }
 
-/// Runs `warmup` untimed steps, then `steps` timed ones, on the current rayon pool.
+/// The Newtonian cavity: `warmup` untimed steps, then `steps` timed ones, on the current pool.
 pub fn bench_fluid(
     n: usize,
     steps: usize,
     warmup: usize,
     divergence_tolerance: f64,
 ) -> Result<FluidBench, crate::config::CaseError> {
-    let case = Case::from_toml(&cavity_case(n, divergence_tolerance), "bench cavity")?;
+    let text = cavity_case(n, divergence_tolerance, "viscosity = 0.01");
+    bench_case(&Case::from_toml(&text, "bench cavity")?, steps, warmup)
+}
+
+/// The Bingham cavity with viscosity contrast `contrast` (bi-viscosity plateau
+/// $\mu_0 = C\mu_p$).
+pub fn bench_yield_stress(
+    n: usize,
+    steps: usize,
+    warmup: usize,
+    contrast: f64,
+) -> Result<FluidBench, crate::config::CaseError> {
+    let table = format!(
+        "[fluid.rheology]\nmodel = \"bingham\"\nyield_stress = 0.1\nplastic_viscosity = 0.01\nregularisation = \"bi-viscosity\"\nplateau_viscosity = {:e}",
+        0.01 * contrast
+    );
+    let text = cavity_case(n, 1e-9, &table);
+    bench_case(
+        &Case::from_toml(&text, "bench Bingham cavity")?,
+        steps,
+        warmup,
+    )
+}
+
+fn bench_case(
+    case: &Case,
+    steps: usize,
+    warmup: usize,
+) -> Result<FluidBench, crate::config::CaseError> {
+    let n = case.grid.cells[0];
     let grid = case.grid.clone();
     let mut solver = FluidSolver::new(grid.clone(), case.fluid, case.solver);
     let mut state = FluidState::at_rest(&grid);
@@ -106,7 +147,12 @@ pub fn bench_fluid(
         steps,
         ns_per_cell_step: seconds * 1e9 / (cells * steps as f64),
         pressure_cycles_per_step: pressure_cycles as f64 / steps as f64,
-        viscous_cycles_per_step: viscous_cycles as f64 / steps as f64,
+        viscous_iterations_per_step: viscous_cycles as f64 / steps as f64,
+        viscosity_contrast: {
+            let mut diagnostics = YieldDiagnostics::new(&grid);
+            let summary = diagnostics.compute(&grid, &state.velocity, &case.fluid.rheology);
+            summary.max_viscosity / summary.min_viscosity
+        },
         multigrid_factor: if pressure_cycles > 0 {
             (log_reduction / pressure_cycles as f64).exp()
         } else {

@@ -2,4 +2,4 @@
 
 mod fluid;
 
-pub use fluid::{bench_fluid, FluidBench};
+pub use fluid::{bench_fluid, bench_yield_stress, FluidBench};

@@ -1,7 +1,7 @@
 //! `settle bench`: performance figures (never asserted in tests).
 
 use super::{with_threads, Failure};
-use crate::bench::{bench_fluid, FluidBench};
+use crate::bench::{bench_fluid, bench_yield_stress, FluidBench};
 use clap::{Args, Subcommand};
 
 #[derive(Debug, Subcommand)]
@@ -11,6 +11,31 @@ pub enum BenchCommand {
         after_help = "Examples:\n  settle bench fluid --n 64\n  settle bench fluid --n 128 --steps 10 --threads 2 --json\n\nWithout --threads it runs with 1 thread and with all cores."
     )]
     Fluid(FluidArgs),
+    /// Time the step of a Bingham fluid (Bi 10) in the same cavity at several viscosity
+    /// contrasts, against the Newtonian step.
+    #[command(
+        after_help = "Examples:\n  settle bench yield-stress --n 64\n  settle bench yield-stress --n 32 --contrast 1e4 --threads 1 --json"
+    )]
+    YieldStress(YieldStressArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct YieldStressArgs {
+    /// Cells per side (n³).
+    #[arg(long, default_value_t = 64)]
+    pub n: usize,
+    /// Timed steps (after 10 untimed steps that let the flow develop).
+    #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..))]
+    pub steps: u32,
+    /// Viscosity contrasts μ0/μp to time.
+    #[arg(long, num_args = 1.., default_values_t = [1e2, 1e4, 1e6])]
+    pub contrast: Vec<f64>,
+    /// Worker threads [default: all cores].
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
+    pub threads: Option<u16>,
+    /// Print the results as JSON.
+    #[arg(long)]
+    pub json: bool,
 }
 
 #[derive(Debug, Args)]
@@ -33,7 +58,10 @@ pub struct FluidArgs {
 }
 
 pub fn run(command: BenchCommand) -> Result<(), Failure> {
-    let BenchCommand::Fluid(args) = command;
+    let args = match command {
+        BenchCommand::Fluid(args) => args,
+        BenchCommand::YieldStress(args) => return run_yield_stress(args),
+    };
     let all = std::thread::available_parallelism().map_or(1, |n| n.get());
     let mut thread_counts = match args.threads {
         Some(t) => vec![usize::from(t)],
@@ -57,11 +85,62 @@ pub fn run(command: BenchCommand) -> Result<(), Failure> {
                 ns = result.ns_per_cell_step,
                 pc = result.pressure_cycles_per_step,
                 f = result.multigrid_factor,
-                vc = result.viscous_cycles_per_step,
+                vc = result.viscous_iterations_per_step,
                 b = result.bytes_per_cell,
                 tol = result.divergence_tolerance,
                 s = result.seconds,
                 steps = result.steps
+            );
+        }
+        results.push(result);
+    }
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&results).expect("results serialise")
+        );
+    }
+    Ok(())
+}
+
+fn run_yield_stress(args: YieldStressArgs) -> Result<(), Failure> {
+    if let Some(bad) = args.contrast.iter().find(|&&c| !(c.is_finite() && c > 1.0)) {
+        return Err(Failure::bad_input(format!(
+            "--contrast must be > 1 (the plateau viscosity over the plastic viscosity), got {bad}"
+        )));
+    }
+    let steps = args.steps as usize;
+    let warmup = 10;
+    let threads = args.threads.map(usize::from);
+    let newtonian = with_threads(threads, || bench_fluid(args.n, steps, warmup, 1e-9))?
+        .map_err(|e| Failure::bad_input(e.to_string()))?;
+    let mut results = vec![newtonian.clone()];
+    if !args.json {
+        println!(
+            "Newtonian {n}³ cavity, {t} thread(s): {ns:.1} ns/cell/step, {vc:.2} viscous V-cycles/step, {pc:.2} pressure V-cycles/step, {b:.0} B/cell",
+            n = newtonian.n,
+            t = newtonian.threads,
+            ns = newtonian.ns_per_cell_step,
+            vc = newtonian.viscous_iterations_per_step,
+            pc = newtonian.pressure_cycles_per_step,
+            b = newtonian.bytes_per_cell,
+        );
+    }
+    for &contrast in &args.contrast {
+        let result = with_threads(threads, || {
+            bench_yield_stress(args.n, steps, warmup, contrast)
+        })?
+        .map_err(|e| Failure::bad_input(e.to_string()))?;
+        if !args.json {
+            println!(
+                "Bingham cavity, μ0/μp = {contrast:.0e} (measured μ range {mc:.2e}): {ns:.1} ns/cell/step = {ratio:.2} × Newtonian, {cg:.2} CG iterations/step, {pc:.2} pressure V-cycles/step, {b:.0} B/cell (viscous {p1:.0} % of the step)",
+                mc = result.viscosity_contrast,
+                ns = result.ns_per_cell_step,
+                ratio = result.ns_per_cell_step / newtonian.ns_per_cell_step,
+                cg = result.viscous_iterations_per_step,
+                pc = result.pressure_cycles_per_step,
+                b = result.bytes_per_cell,
+                p1 = 100.0 * result.phase_shares[1],
             );
         }
         results.push(result);

@@ -197,7 +197,7 @@ pub fn run_case(
                     &last_good.pressure,
                     &case.fluid.rheology,
                 )
-                    .map_err(io_error(&saved))?;
+                .map_err(io_error(&saved))?;
                 series.push(row(&solver, &state, &stats, started, &mut yield_fields));
                 series.flush().map_err(io_error(&series_path))?;
                 return Err(RunError::Diverged {

@@ -4,9 +4,9 @@
 //! rectilinear grid, and the `.pvd` index of all snapshots.
 
 use crate::fluid::{divergence_field, FluidState, YieldDiagnostics};
-use crate::rheology::Rheology;
 use crate::grid::{Field, Grid};
 use crate::io::{write_pvd, write_rectilinear, CellArray};
+use crate::rheology::Rheology;
 use std::path::{Path, PathBuf};
 
 /// The snapshots of one run: `fields/step_NNNNNNNN.vtr`, indexed by `fields.pvd`.

@@ -42,6 +42,11 @@ struct Level {
     /// Axes halved on the way to the next coarser level.
     halved_below: [bool; 3],
     to_coarser: Option<[AxisTransfer; 3]>,
+    /// Prolongation from the next coarser level, per axis: the coarse taps of each fine index
+    /// (the second absent where the correction has one tap), and at every point the weight of
+    /// the first tap (the second has one minus it).
+    prolong_taps: [Vec<[Option<usize>; 2]>; 3],
+    prolong_weight: [Field; 3],
 }
 
 /// $\sigma x - \nabla\cdot(k \nabla x)$ on a layout; coefficients are set on the finest level and
@@ -191,6 +196,7 @@ impl DiffusionOperator {
                     [false; 3]
                 };
                 let zero = || std::array::from_fn(|_| Field::zeros(cells));
+                let has_coarser = l + 1 < count;
                 Level {
                     layout: level_layout,
                     ghosts: Layout::new(
@@ -203,11 +209,17 @@ impl DiffusionOperator {
                     plus: zero(),
                     diagonal: Field::zeros(cells),
                     halved_below,
-                    to_coarser: (l + 1 < count).then(|| {
+                    to_coarser: has_coarser.then(|| {
                         std::array::from_fn(|a| {
                             AxisTransfer::new(cells[a], halved_below[a], layout.centring[a], bc[a])
                         })
                     }),
+                    prolong_taps: std::array::from_fn(|_| Vec::new()),
+                    prolong_weight: if has_coarser {
+                        zero()
+                    } else {
+                        std::array::from_fn(|_| Field::zeros([0; 3]))
+                    },
                 }
             })
             .collect();
@@ -233,6 +245,7 @@ impl DiffusionOperator {
                 l.coefficients
                     .iter()
                     .chain(&l.plus)
+                    .chain(&l.prolong_weight)
                     .chain(std::iter::once(&l.diagonal))
                     .map(Field::bytes)
                     .sum::<usize>()
@@ -287,6 +300,51 @@ impl DiffusionOperator {
             assemble_level(level, &self.bc, sigma);
         }
         self.coarsest = self.levels.last().and_then(DenseCholesky::new);
+        for l in 0..self.levels.len() - 1 {
+            self.tabulate_prolongation(l);
+        }
+    }
+
+    /// Fills the prolongation taps and weights of `level` from its coefficients.
+    fn tabulate_prolongation(&mut self, level: usize) {
+        let layout = self.levels[level].layout;
+        let dims = self.levels[level].diagonal.dims;
+        let first_row = self.levels[level].diagonal.index(
+            layout.range[0].0,
+            layout.range[1].0,
+            layout.range[2].0,
+        );
+        for a in 0..3 {
+            let s = self.levels[level].diagonal.stride(a);
+            let (lo, hi) = layout.range[a];
+            let representative = first_row - lo * s;
+            let table: Vec<[Option<usize>; 2]> = (0..dims[a])
+                .map(|i| {
+                    if i < lo || i > hi {
+                        return [None, None];
+                    }
+                    let taps = self.resistance_taps(level, a, i, representative + i * s);
+                    let present: Vec<usize> =
+                        taps.iter().filter(|t| t.1 != 0.0).map(|t| t.0).collect();
+                    [present.first().copied(), present.get(1).copied()]
+                })
+                .collect();
+            let mut weights = std::mem::replace(
+                &mut self.levels[level].prolong_weight[a],
+                Field::zeros([0; 3]),
+            );
+            let out = SharedMut::new(&mut weights.data);
+            let this = &*self;
+            for_each_point(dims, layout.range, |n| {
+                let i = (n / s) % dims[a];
+                let taps = this.resistance_taps(level, a, i, n);
+                let first = taps.iter().find(|t| t.1 != 0.0).map_or(0.0, |t| t.1);
+                // SAFETY: every point is written by exactly one task.
+                unsafe { out.set(n, first) };
+            });
+            self.levels[level].prolong_weight[a] = weights;
+            self.levels[level].prolong_taps[a] = table;
+        }
     }
 
     fn half_sweep(&self, level: usize, x: &mut Field, b: &Field, colour: usize) {
@@ -295,7 +353,9 @@ impl DiffusionOperator {
         let (lo, hi) = layout.range[0];
         let s = [1, x.dims[0], x.dims[0] * x.dims[1]];
         let xs = SharedMut::new(&mut x.data);
-        let (plus, diagonal) = (&lv.plus, &lv.diagonal.data);
+        let [px, py, pz] = [&lv.plus[0].data, &lv.plus[1].data, &lv.plus[2].data];
+        let diagonal = &lv.diagonal.data;
+        let [sx, sy, sz] = s;
         for_each_row(
             layout.rows_j(),
             layout.rows_k(),
@@ -308,11 +368,13 @@ impl DiffusionOperator {
                     // SAFETY: n has `colour`, its six neighbours the other colour (periodic axes
                     // have even counts or drop out), and only `colour` points are written now.
                     unsafe {
-                        let mut sum = b.data[n];
-                        for a in 0..3 {
-                            let p = &plus[a].data;
-                            sum += p[n] * xs.get(n + s[a]) + p[n - s[a]] * xs.get(n - s[a]);
-                        }
+                        let sum = b.data[n]
+                            + px[n] * xs.get(n + sx)
+                            + px[n - sx] * xs.get(n - sx)
+                            + py[n] * xs.get(n + sy)
+                            + py[n - sy] * xs.get(n - sy)
+                            + pz[n] * xs.get(n + sz)
+                            + pz[n - sz] * xs.get(n - sz);
                         xs.set(n, sum / diagonal[n]);
                     }
                 }
@@ -329,7 +391,7 @@ impl DiffusionOperator {
     /// stiff side (where linear interpolation leaves residuals $10^6$ times too large). For
     /// constant $k$ these are the linear weights. A tap on a wall is dropped (zero correction),
     /// a tap beyond a free-slip wall folds onto the near point.
-    fn prolongation_taps(
+    fn resistance_taps(
         &self,
         fine_level: usize,
         axis: usize,
@@ -586,12 +648,17 @@ impl MultigridOperator for DiffusionOperator {
             |j, k| {
                 let row = b.index(0, j, k);
                 let mut largest = 0.0f64;
+                let [px, py, pz] = [&lv.plus[0].data, &lv.plus[1].data, &lv.plus[2].data];
+                let [sx, sy, sz] = s;
+                let d = &x.data;
                 for n in row + lo..=row + hi {
-                    let mut value = b.data[n] - lv.diagonal.data[n] * x.data[n];
-                    for a in 0..3 {
-                        let p = &lv.plus[a].data;
-                        value += p[n] * x.data[n + s[a]] + p[n - s[a]] * x.data[n - s[a]];
-                    }
+                    let value = b.data[n] - lv.diagonal.data[n] * d[n]
+                        + px[n] * d[n + sx]
+                        + px[n - sx] * d[n - sx]
+                        + py[n] * d[n + sy]
+                        + py[n - sy] * d[n - sy]
+                        + pz[n] * d[n + sz]
+                        + pz[n - sz] * d[n - sz];
                     largest = largest.max(value.abs());
                     // SAFETY: each row task writes only its own row.
                     unsafe { rs.set(n, value) };
@@ -655,8 +722,14 @@ impl MultigridOperator for DiffusionOperator {
                 (n / dims[0]) % dims[1],
                 n / (dims[0] * dims[1]),
             ];
-            let taps: [[(usize, f64); 2]; 3] =
-                std::array::from_fn(|a| self.prolongation_taps(fine_level, a, index[a], n));
+            let taps: [[(usize, f64); 2]; 3] = std::array::from_fn(|a| {
+                let w = lv.prolong_weight[a].data[n];
+                match lv.prolong_taps[a][index[a]] {
+                    [Some(first), Some(second)] => [(first, w), (second, 1.0 - w)],
+                    [Some(first), None] => [(first, w), (first, 0.0)],
+                    _ => [(1, 0.0), (1, 0.0)],
+                }
+            });
             let mut correction = 0.0;
             for &(ci, wi) in &taps[0] {
                 for &(cj, wj) in &taps[1] {

@@ -206,7 +206,12 @@ fn column_shear_stress(run: &ChannelRun, law: &Rheology) -> (Vec<f64>, Vec<f64>)
     let mut diagnostics = YieldDiagnostics::new(grid);
     diagnostics.compute(grid, &run.state.velocity, law);
     (1..=grid.cells[1])
-        .map(|j| (diagnostics.shear_rate.at(1, j, 1), diagnostics.stress.at(1, j, 1)))
+        .map(|j| {
+            (
+                diagnostics.shear_rate.at(1, j, 1),
+                diagnostics.stress.at(1, j, 1),
+            )
+        })
         .unzip()
 }
 

@@ -1,5 +1,6 @@
 //! Results do not depend on the thread count: a 32³ cavity (large enough for the parallel
-//! kernels to split) advanced 8 steps on 1 and on 2 threads gives bit-identical fields.
+//! kernels to split) advanced 8 steps on 1 and on 2 threads gives bit-identical fields, for a
+//! Newtonian fluid and for a Bingham fluid (coupled viscous solve, CG reductions).
 
 use settle::config::Case;
 use settle::fluid::{FluidSolver, FluidState};
@@ -22,8 +23,17 @@ viscosity = 0.001
 steps = 8
 "#;
 
-fn run_on(threads: usize) -> FluidState {
-    let case = Case::from_toml(CASE, "determinism.toml").unwrap();
+const BINGHAM: &str = r#"
+[fluid.rheology]
+model = "bingham"
+yield_stress = 0.05
+plastic_viscosity = 0.001
+regularisation = "papanastasiou"
+exponent = 1000.0
+"#;
+
+fn run_on(threads: usize, text: &str) -> FluidState {
+    let case = Case::from_toml(text, "determinism.toml").unwrap();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -39,10 +49,9 @@ fn run_on(threads: usize) -> FluidState {
     })
 }
 
-#[test]
-fn fields_are_bit_identical_on_one_and_two_threads() {
-    let one = run_on(1);
-    let two = run_on(2);
+fn assert_identical(text: &str) {
+    let one = run_on(1, text);
+    let two = run_on(2, text);
     assert!(one.velocity[0].data.iter().any(|&u| u != 0.0));
     for c in 0..3 {
         assert!(
@@ -52,4 +61,15 @@ fn fields_are_bit_identical_on_one_and_two_threads() {
     }
     assert!(one.pressure.data == two.pressure.data, "pressure differs");
     assert_eq!(one.time.to_bits(), two.time.to_bits());
+}
+
+#[test]
+fn fields_are_bit_identical_on_one_and_two_threads() {
+    assert_identical(CASE);
+}
+
+#[test]
+fn bingham_fields_are_bit_identical_on_one_and_two_threads() {
+    let text = CASE.replace("viscosity = 0.001\n", "") + BINGHAM;
+    assert_identical(&text);
 }

@@ -236,3 +236,45 @@ pub fn raw_rheology(law: &Rheology) -> Option<RawRheology> {
     }
     Some(raw)
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::config::Case;
+
+    const BASE: &str = r#"
+[domain]
+size = [1.0, 1.0, 0.25]
+cells = [4, 4, 1]
+[boundary]
+x_min = "periodic"
+x_max = "periodic"
+y_min = "wall"
+y_max = "wall"
+z_min = "periodic"
+z_max = "periodic"
+[fluid]
+density = 1000.0
+body_force = [1.0, 0.0, 0.0]
+[time]
+steps = 1
+dt = 0.01
+"#;
+
+    #[test]
+    fn every_model_survives_the_resolved_case_round_trip() {
+        let tables = [
+            "model = \"newtonian\"\nviscosity = 0.01",
+            "model = \"power-law\"\nconsistency = 0.3\nflow_index = 0.6\nminimum_shear_rate = 1e-4",
+            "model = \"carreau\"\nzero_shear_viscosity = 1.0\ninfinite_shear_viscosity = 0.001\nrelaxation_time = 2.0\nflow_index = 0.4",
+            "model = \"bingham\"\nyield_stress = 5.0\nplastic_viscosity = 0.02\nregularisation = \"bi-viscosity\"\nplateau_viscosity = 20.0",
+            "model = \"herschel-bulkley\"\nyield_stress = 5.0\nconsistency = 0.3\nflow_index = 0.5\nregularisation = \"bercovier-engelman\"\nepsilon = 1e-3",
+            "model = \"herschel-bulkley\"\nyield_stress = 5.0\nconsistency = 0.3\nflow_index = 1.4\nregularisation = \"papanastasiou\"\nexponent = 1e3",
+        ];
+        for table in tables {
+            let text = format!("{BASE}[fluid.rheology]\n{table}\n");
+            let case = Case::from_toml(&text, "case.toml").unwrap();
+            let again = Case::from_toml(&case.to_toml(), "resolved.toml").unwrap();
+            assert_eq!(case, again, "{table}");
+        }
+    }
+}

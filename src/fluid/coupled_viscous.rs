@@ -92,7 +92,13 @@ impl CoupledViscous {
             DiffusionOperator::new(layout, grid.spacing, bc)
         });
         let multigrid = std::array::from_fn(|c| {
-            Multigrid::new(&preconditioners[c], MultigridSettings::default())
+            Multigrid::new(
+                &preconditioners[c],
+                MultigridSettings {
+                    symmetric: true,
+                    ..MultigridSettings::default()
+                },
+            )
         });
         let zero = || std::array::from_fn(|_| Field::zeros(grid.cells));
         CoupledViscous {

@@ -2,8 +2,8 @@
 //!
 //! For $A x = b$ on level $\ell$: pre-smooth, form $r = b - A x$, restrict $b_{\ell+1} = R r$,
 //! solve the coarse correction $A_{\ell+1} e = b_{\ell+1}$ by recursion from $e = 0$, prolong
-//! $x \leftarrow x + P e$, post-smooth (the pre-smoother's passes in reverse order, so that the
-//! cycle is symmetric). The coarsest level is solved by the operator itself.
+//! $x \leftarrow x + P e$, post-smooth (optionally with the pre-smoother's passes in reverse
+//! order, so that the cycle is symmetric). The coarsest level is solved by the operator itself.
 //! Singular operators (constant null space: periodic or all-Neumann Poisson) have the mean
 //! removed from the right-hand side before the solve and from the solution after it (the mean
 //! of an iterate does not change its residual, so the cycles need not remove it).
@@ -35,9 +35,9 @@ pub trait MultigridOperator: Sync {
     fn remove_mean(&self, level: usize, field: &mut Field);
 }
 
-/// The order of a smoother's passes: the post-smoother runs the pre-smoother's passes in reverse
-/// (for red-black, black before red), which makes the V-cycle a symmetric operator, as a
-/// conjugate-gradient preconditioner must be.
+/// The order of a smoother's passes; `Reverse` (for red-black, black before red) as the
+/// post-smoother makes the V-cycle a symmetric operator, as a conjugate-gradient preconditioner
+/// must be.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SweepOrder {
     Forward,
@@ -53,6 +53,10 @@ pub struct MultigridSettings {
     pub post_sweeps: usize,
     /// Most V-cycles per solve before it is reported as not converged.
     pub max_cycles: usize,
+    /// Whether the post-smoother reverses the pre-smoother's order, which makes the cycle a
+    /// symmetric operator (needed as a CG preconditioner). Off, the red-black V(2,2)-cycle of the
+    /// 64³ Poisson problem reduces the residual by 0.088 per cycle; on, by 0.150.
+    pub symmetric: bool,
 }
 
 impl Default for MultigridSettings {
@@ -61,6 +65,7 @@ impl Default for MultigridSettings {
             pre_sweeps: 2,
             post_sweeps: 2,
             max_cycles: 50,
+            symmetric: false,
         }
     }
 }
@@ -206,5 +211,10 @@ fn v_cycle<O: MultigridOperator>(
         coarser_residuals,
     );
     operator.prolong_add(level, correction, x);
-    operator.smooth(level, x, b, settings.post_sweeps, SweepOrder::Reverse);
+    let post_order = if settings.symmetric {
+        SweepOrder::Reverse
+    } else {
+        SweepOrder::Forward
+    };
+    operator.smooth(level, x, b, settings.post_sweeps, post_order);
 }

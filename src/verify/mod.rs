@@ -136,7 +136,7 @@ pub fn registry() -> Vec<Case> {
         Case {
             name: "bingham_arrest_and_startup",
             quick: true,
-            summary: "Bingham channel stays at creeping speed below τ_y, flows above it",
+            summary: "Bingham channel at rest: unyielded and creeping below τ_y, flows above it",
             run: bingham_arrest_and_startup,
         },
         Case {

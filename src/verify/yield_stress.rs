@@ -21,9 +21,10 @@
 //! * `bingham_couette_linear` (§5.2): the stress is uniform, the profile linear, no plug.
 //! * `bingham_contrast_1e6`: a 3-D channel 80 % unyielded with a viscosity contrast above
 //!   $10^6$ runs to a steady state with bounded CG iterations per step.
-//! * `bingham_arrest_and_startup`: a Bingham fluid whose wall stress $Gh$ is below $\tau_y$
-//!   stays at the creeping velocity of the regularised law, $G h^2/(2\mu(0))$; above $\tau_y$ it
-//!   flows at the exact plug velocity.
+//! * `bingham_arrest_and_startup`: a Bingham fluid at rest whose wall stress $Gh$ is below
+//!   $\tau_y$ stays unyielded everywhere and only creeps, as the regularised law must (below the
+//!   Newtonian profile at $\mu(\dot\gamma_\text{max})$, under $10^{-3}$ of the flowing case);
+//!   above $\tau_y$ it flows at the exact plug velocity.
 
 use super::Outcome;
 use crate::fluid::{FluidProperties, FluidSolver, FluidState, SolverSettings, YieldDiagnostics};
@@ -513,7 +514,9 @@ pub fn bingham_contrast_1e6() -> Outcome {
     }
 }
 
-/// Arrest ($Gh = 0.5\,\tau_y$) against start-up ($Gh = 2\,\tau_y$) of a Bingham fluid at rest.
+/// Arrest ($Gh = 0.5\,\tau_y$) against start-up ($Gh = 2\,\tau_y$) of a Bingham fluid at rest,
+/// 400 steps of $\Delta t = 1$ (the creeping flow at $\mu \approx m\tau_y$ settles in
+/// $\rho h^2/(m\tau_y) = 10^{-4}$).
 pub fn bingham_arrest_and_startup() -> Outcome {
     let start = Instant::now();
     let law = HerschelBulkley::new(1.0, 1.0, 1.0, HB_REGULARISATION).expect("valid Bingham");
@@ -536,24 +539,30 @@ pub fn bingham_arrest_and_startup() -> Outcome {
             .fold(0.0f64, |m, v| m.max(v.abs()))
     };
     let arrested = run_with(0.5);
-    // The regularised law creeps at its rest viscosity μ(0): u ≤ G h² / (2 μ(0)).
-    let creeping = 0.5 * 1.0 / law.apparent_viscosity(0.0);
     let arrested_speed = max_speed(&arrested);
+    let (rates, stress) = column_shear_stress(&arrested, &Rheology::HerschelBulkley(law));
+    let yielded = stress.iter().filter(|&&t| t > law.yield_stress).count();
+    // The regularised law creeps: with μ decreasing in γ̇, μ ≥ μ(γ̇_max) everywhere, so the
+    // creeping profile is bounded by the Newtonian one at that viscosity, G h²/(2 μ(γ̇_max)).
+    let rate_max = rates.iter().cloned().fold(0.0, f64::max);
+    let creeping = 0.5 * 1.0 / (2.0 * law.apparent_viscosity(rate_max));
     let flowing = run_with(2.0);
     // y0 = τ_y/G = 0.5: u_plug = G/(2μ_p) (h − y0)² = 0.25.
     let flowing_speed = max_speed(&flowing);
     let plug_error = (flowing_speed - 0.25).abs() / 0.25;
+    let ratio = arrested_speed / flowing_speed;
     Outcome {
         name: "bingham_arrest_and_startup".into(),
-        quantity: "max|u| at rest-state driving (G h = τ_y/2) over the creeping bound G h²/(2μ(0))".into(),
-        measured: arrested_speed / creeping,
-        reference: 1.0,
-        error: arrested_speed / creeping,
-        criterion: "≤ 1.0; and at G h = 2 τ_y the plug velocity within 1 %".into(),
-        passed: arrested_speed <= creeping && plug_error <= 0.01,
+        quantity: "max|u| at G h = τ_y/2 over max|u| at G h = 2 τ_y (fluid at rest initially)".into(),
+        measured: ratio,
+        reference: 0.0,
+        error: ratio,
+        criterion: "≤ 1e-3, no cell yielded and max|u| ≤ G h²/(2μ(γ̇_max)) below τ_y; plug velocity within 1 % above".into(),
+        passed: ratio <= 1e-3 && yielded == 0 && arrested_speed <= creeping && plug_error <= 0.01,
         source: "yield criterion: no flow while |τ_w| = G h < τ_y (Papanastasiou m = 1e4 s)".into(),
         detail: format!(
-            "arrested max|u| = {arrested_speed:.3e} (bound {creeping:.3e}); flowing u_plug = {flowing_speed:.5} (exact 0.25, error {plug_error:.2e})"
+            "arrested: max|u| = {arrested_speed:.3e} (creeping bound {creeping:.3e}), {yielded} of {} cells yielded; flowing: u_plug = {flowing_speed:.5} (exact 0.25, error {plug_error:.2e})",
+            rates.len()
         ),
         seconds: start.elapsed().as_secs_f64(),
     }

@@ -143,6 +143,7 @@ impl CoupledViscous {
         current: &[Field; 3],
         previous: Option<&[Field; 3]>,
     ) {
+        // The residual array is free between solves: it holds the lagged velocity.
         let lagged = &mut self.residual;
         for c in 0..3 {
             match previous {

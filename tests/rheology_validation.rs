@@ -95,3 +95,51 @@ fn hb_regularisation_error_falls_as_one_over_m() {
 fn hb_regularisation_error() {
     check(verify::hb_regularisation_error());
 }
+
+/// The free-slip closure of the coupled solve: a Herschel–Bulkley half channel (wall at y = 0,
+/// free-slip symmetry plane at y = h) matches the lower half of the §5.1 profile as closely as the
+/// full channel does (n = 0.5, y0/h = 0.2, 16 cells across h).
+#[test]
+fn hb_half_channel_with_a_free_slip_plane() {
+    use settle::grid::Boundary;
+    use settle::rheology::{HerschelBulkley, Rheology};
+    let exact = HbPoiseuille {
+        yield_stress: 0.2,
+        consistency: 1.0,
+        flow_index: 0.5,
+    };
+    let law = HerschelBulkley::new(
+        0.2,
+        1.0,
+        0.5,
+        Regularisation::Papanastasiou { exponent: 1e4 },
+    )
+    .unwrap();
+    let u_plug = exact.velocity(0.0);
+    let run = verify::steady_channel(
+        Rheology::HerschelBulkley(law),
+        [4, 16, 1],
+        1.0,
+        Boundary::FreeSlip,
+        1.0,
+        0.1,
+        1e-9 * u_plug,
+        20_000,
+    );
+    let error = (1..=16)
+        .map(|j| {
+            let eta = run.grid.centre(1, j) - 1.0;
+            (run.state.velocity[0].at(1, j, 1) - exact.velocity(eta)).abs() / u_plug
+        })
+        .fold(0.0, f64::max);
+    println!(
+        "half channel: max error {error:.3e} after {} steps",
+        run.state.step
+    );
+    let full = verify::hb_poiseuille(exact, Regularisation::Papanastasiou { exponent: 1e4 }, 32);
+    assert!(
+        error <= 1.05 * full.profile + 1e-6,
+        "half {error:.3e}, full {:.3e}",
+        full.profile
+    );
+}

@@ -81,21 +81,8 @@ fn copy_layer(
     source: impl Fn(usize) -> usize,
     map: impl Fn(f64) -> f64,
 ) {
-    let [d0, d1, d2] = field.dims;
-    // Blocks of contiguous values that make up one layer normal to `axis`.
-    let (blocks, block_stride, run) = match axis {
-        0 => (d1 * d2, d0, 1),
-        1 => (d2, d0 * d1, d0),
-        _ => (1, 0, d0 * d1),
-    };
-    let stride = field.stride(axis);
-    let (to, from) = (target * stride, source(target) * stride);
-    for b in 0..blocks {
-        let base = b * block_stride;
-        for q in base..base + run {
-            field.data[q + to] = map(field.data[q + from]);
-        }
-    }
+    let from = source(target);
+    update_layer(field, axis, target, from, |_, v| map(v));
 }
 
 /// Adds `map(value at layer source)` to the layer `target` along `axis` (whole padded extent).
@@ -106,7 +93,20 @@ fn add_layer(
     source: usize,
     map: impl Fn(f64) -> f64,
 ) {
+    update_layer(field, axis, target, source, |old, v| old + map(v));
+}
+
+/// Sets each value of the layer `target` along `axis` to `combine(itself, the value at layer
+/// source)`, over the whole padded extent of the other two axes.
+fn update_layer(
+    field: &mut Field,
+    axis: usize,
+    target: usize,
+    source: usize,
+    combine: impl Fn(f64, f64) -> f64,
+) {
     let [d0, d1, d2] = field.dims;
+    // Blocks of contiguous values that make up one layer normal to `axis`.
     let (blocks, block_stride, run) = match axis {
         0 => (d1 * d2, d0, 1),
         1 => (d2, d0 * d1, d0),
@@ -117,7 +117,7 @@ fn add_layer(
     for b in 0..blocks {
         let base = b * block_stride;
         for q in base..base + run {
-            field.data[q + to] += map(field.data[q + from]);
+            field.data[q + to] = combine(field.data[q + to], field.data[q + from]);
         }
     }
 }

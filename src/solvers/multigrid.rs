@@ -44,6 +44,22 @@ pub enum SweepOrder {
     Reverse,
 }
 
+impl SweepOrder {
+    /// Runs `sweeps` red-black sweeps, each a `half_sweep` of one colour (0 red, 1 black) and
+    /// then the other, in this order.
+    pub fn red_black(self, sweeps: usize, mut half_sweep: impl FnMut(usize)) {
+        let colours = match self {
+            SweepOrder::Forward => [0, 1],
+            SweepOrder::Reverse => [1, 0],
+        };
+        for _ in 0..sweeps {
+            for colour in colours {
+                half_sweep(colour);
+            }
+        }
+    }
+}
+
 /// Cycle parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MultigridSettings {

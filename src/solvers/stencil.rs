@@ -389,15 +389,7 @@ impl MultigridOperator for StencilOperator {
 
     fn smooth(&self, level: usize, x: &mut Field, b: &Field, sweeps: usize, order: SweepOrder) {
         wrap_periodic(x, &self.levels[level].ghosts);
-        let colours = match order {
-            SweepOrder::Forward => [0, 1],
-            SweepOrder::Reverse => [1, 0],
-        };
-        for _ in 0..sweeps {
-            for colour in colours {
-                self.half_sweep(level, x, b, colour);
-            }
-        }
+        order.red_black(sweeps, |colour| self.half_sweep(level, x, b, colour));
     }
 
     fn solve_coarsest(&self, x: &mut Field, b: &Field) {

@@ -560,8 +560,8 @@ fn coarsen(
         cells[b] = nc;
         let mut next = Field::zeros(cells);
         let (fs, cs) = (current.stride(b), next.stride(b));
-        // Taps (fine index, weight) of coarse index c along b.
-        let taps = |c: usize| -> Vec<(usize, f64)> {
+        // Taps (fine index, weight) of coarse index c along b, tabulated once per axis.
+        let taps_of = |c: usize| -> Vec<(usize, f64)> {
             let candidates: Vec<(isize, f64)> = match link[b] {
                 Centring::Node => vec![
                     (2 * c as isize - 1, 0.25),
@@ -583,6 +583,7 @@ fn coarsen(
             (Centring::Node, false) => (0, nc),
             _ => (1, nc),
         };
+        let table: Vec<Vec<(usize, f64)>> = (0..nc + 2).map(taps_of).collect();
         let dims = next.dims;
         let mut box_ = [(0, dims[0] - 1), (0, dims[1] - 1), (0, dims[2] - 1)];
         box_[b] = (first, last);
@@ -595,12 +596,12 @@ fn coarsen(
             // Other axes keep their indices; rebuild the fine linear index.
             fine_base = rebase(fine_base, dims, source.dims);
             let value = if harmonic {
-                1.0 / taps(c)
+                1.0 / table[c]
                     .iter()
                     .map(|&(i, w)| w / source.data[fine_base + i * fs])
                     .sum::<f64>()
             } else {
-                taps(c)
+                table[c]
                     .iter()
                     .map(|&(i, w)| w * source.data[fine_base + i * fs])
                     .sum()

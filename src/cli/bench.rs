@@ -95,10 +95,7 @@ pub fn run(command: BenchCommand) -> Result<(), Failure> {
         results.push(result);
     }
     if args.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&results).expect("results serialise")
-        );
+        print_json(&results);
     }
     Ok(())
 }
@@ -146,10 +143,14 @@ fn run_yield_stress(args: YieldStressArgs) -> Result<(), Failure> {
         results.push(result);
     }
     if args.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&results).expect("results serialise")
-        );
+        print_json(&results);
     }
     Ok(())
+}
+
+fn print_json(results: &[FluidBench]) {
+    println!(
+        "{}",
+        serde_json::to_string_pretty(results).expect("results serialise")
+    );
 }

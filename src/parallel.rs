@@ -162,16 +162,21 @@ impl SharedMut {
 /// Inclusive padded index ranges along x, y, z.
 pub type IndexBox = [(usize, usize); 3];
 
+/// Number of points in `range`.
+fn box_points(range: IndexBox) -> usize {
+    range
+        .iter()
+        .map(|&(lo, hi)| (hi + 1).saturating_sub(lo))
+        .product()
+}
+
 /// Calls `body(n)` for the linear index `n` of every point of `range` in a padded array of
 /// `dims`, rows in parallel when the box is large (each row is one task, in order).
 pub fn for_each_point<F>(dims: [usize; 3], range: IndexBox, body: F)
 where
     F: Fn(usize) + Sync + Send,
 {
-    let points = range
-        .iter()
-        .map(|&(lo, hi)| (hi + 1).saturating_sub(lo))
-        .product();
+    let points = box_points(range);
     let (lo, hi) = range[0];
     for_each_row(range[1], range[2], points, |j, k| {
         let row = dims[0] * (j + dims[1] * k);
@@ -186,10 +191,7 @@ pub fn sum_points<F>(dims: [usize; 3], range: IndexBox, body: F) -> f64
 where
     F: Fn(usize) -> f64 + Sync + Send,
 {
-    let points = range
-        .iter()
-        .map(|&(lo, hi)| (hi + 1).saturating_sub(lo))
-        .product();
+    let points = box_points(range);
     let (lo, hi) = range[0];
     sum_rows(range[1], range[2], points, |j, k| {
         let row = dims[0] * (j + dims[1] * k);

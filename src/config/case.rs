@@ -3,6 +3,8 @@
 use super::raw::*;
 use crate::fluid::{FluidProperties, SolverSettings};
 use crate::grid::{Boundary, Grid};
+use crate::ibm::IbmSettings;
+use crate::particles::{Motion, Particle};
 
 /// A validated simulation case.
 #[derive(Debug, Clone, PartialEq)]
@@ -21,6 +23,9 @@ pub struct Case {
     pub solver: SolverSettings,
     pub output: OutputControl,
     pub health: HealthControl,
+    /// The resolved spheres (explicit or placed by a `[packing]`), in their initial state.
+    pub particles: Vec<Particle>,
+    pub ibm: IbmSettings,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -137,6 +142,28 @@ impl Case {
                 max_cfl: Some(self.health.max_cfl),
                 max_divergence: Some(self.health.max_divergence),
             }),
+            ibm: Some(RawIbm {
+                forcing_iterations: Some(self.ibm.forcing_iterations as i64),
+                retraction: Some(self.ibm.retraction),
+            }),
+            packing: None,
+            particles: (!self.particles.is_empty())
+                .then(|| self.particles.iter().map(raw_particle).collect()),
         }
+    }
+}
+
+/// A sphere as an explicit `[[particles]]` entry.
+fn raw_particle(p: &Particle) -> RawParticle {
+    let array = |v: &nalgebra::Vector3<f64>| Some([v.x, v.y, v.z]);
+    RawParticle {
+        diameter: Some(p.diameter),
+        density: Some(p.density),
+        position: array(&p.position),
+        velocity: (p.motion != Motion::Fixed).then(|| [p.velocity.x, p.velocity.y, p.velocity.z]),
+        angular_velocity: (p.motion != Motion::Fixed).then(|| {
+            [p.angular_velocity.x, p.angular_velocity.y, p.angular_velocity.z]
+        }),
+        motion: Some(p.motion.name().into()),
     }
 }

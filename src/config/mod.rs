@@ -7,6 +7,7 @@
 mod case;
 mod cell_counts;
 mod error;
+mod particles;
 mod raw;
 mod rheology;
 mod validate;
@@ -14,6 +15,7 @@ mod validate;
 pub use case::{Case, HealthControl, OutputControl, StepControl, StopControl, TimeControl};
 pub use cell_counts::multigrid_friendly;
 pub use error::CaseError;
+pub use particles::MIN_CELLS_PER_DIAMETER;
 
 use std::path::Path;
 

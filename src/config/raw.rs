@@ -14,6 +14,9 @@ pub struct RawCase {
     pub solver: Option<RawSolver>,
     pub output: Option<RawOutput>,
     pub health: Option<RawHealth>,
+    pub ibm: Option<RawIbm>,
+    pub packing: Option<RawPacking>,
+    pub particles: Option<Vec<RawParticle>>,
 }
 
 #[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
@@ -113,6 +116,40 @@ pub struct RawHealth {
     pub every: Option<i64>,
     pub max_cfl: Option<f64>,
     pub max_divergence: Option<f64>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RawParticle {
+    pub diameter: Option<f64>,
+    pub density: Option<f64>,
+    pub position: Option<[f64; 3]>,
+    pub velocity: Option<[f64; 3]>,
+    pub angular_velocity: Option<[f64; 3]>,
+    pub motion: Option<String>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RawPacking {
+    pub seed: Option<i64>,
+    pub volume_fraction: Option<f64>,
+    pub species: Option<Vec<RawSpecies>>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RawSpecies {
+    pub diameter: Option<f64>,
+    pub density: Option<f64>,
+    pub share: Option<f64>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RawIbm {
+    pub forcing_iterations: Option<i64>,
+    pub retraction: Option<f64>,
 }
 
 /// Parses TOML text into the raw schema, mapping every serde error to a one-line `CaseError`.

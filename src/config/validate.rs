@@ -263,6 +263,7 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
             ));
         }
     }
+    let (particles, ibm) = super::particles::particles(raw, &grid, file)?;
     Ok(Case {
         size,
         grid,
@@ -277,6 +278,8 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
         solver,
         output,
         health,
+        particles,
+        ibm,
     })
 }
 

@@ -11,6 +11,7 @@
 mod advection;
 mod coupled_viscous;
 mod diagnostics;
+mod immersed;
 mod projection;
 mod step;
 mod strain_rate;
@@ -23,6 +24,7 @@ pub use coupled_viscous::CoupledViscous;
 pub use diagnostics::{
     cfl_number, divergence_field, kinetic_energy, max_divergence, max_speed_per_axis,
 };
+pub use immersed::{ImmersedForcing, NoForcing};
 pub use projection::Projection;
 pub use step::{
     Bdf2, FluidProperties, FluidSolver, FluidState, PhaseSeconds, SolverSettings, StepStats,

@@ -16,7 +16,7 @@
 //! in time. Central advection with this extrapolation is weakly unstable without viscosity
 //! (growth $1 + O(C^4)$ per step), so high cell-Reynolds flows want $C \lesssim 0.5$.
 
-use super::{advection, cfl_time_step, CoupledViscous, Projection, Viscous};
+use super::{advection, cfl_time_step, CoupledViscous, ImmersedForcing, NoForcing, Projection, Viscous};
 use crate::grid::{fill_velocity_ghosts, wrap_periodic, Field, Grid};
 use crate::parallel::{for_each_row, SharedMut};
 use crate::rheology::Rheology;
@@ -131,7 +131,8 @@ pub struct StepStats {
     /// The viscous solve: V-cycles summed over the three components (Newtonian), or
     /// conjugate-gradient iterations (coupled solve) in `cycles`; the largest residuals.
     pub viscous: SolveStats,
-    /// Wall time of the phases [s]: advection and right-hand side, viscous solve, projection.
+    /// Wall time of the phases [s]: advection and right-hand side, viscous solve, immersed
+    /// forcing, projection.
     pub seconds: PhaseSeconds,
 }
 
@@ -140,6 +141,8 @@ pub struct StepStats {
 pub struct PhaseSeconds {
     pub explicit: f64,
     pub viscous: f64,
+    /// The immersed boundary's correction (zero without one).
+    pub forcing: f64,
     pub projection: f64,
 }
 
@@ -221,6 +224,17 @@ impl FluidSolver {
 
     /// Advances `state` by `dt`.
     pub fn step(&mut self, state: &mut FluidState, dt: f64) -> StepStats {
+        self.step_forced(state, dt, &mut NoForcing)
+    }
+
+    /// Advances `state` by `dt` with an immersed boundary forcing the predictor before the
+    /// projection (see [`ImmersedForcing`]).
+    pub fn step_forced(
+        &mut self,
+        state: &mut FluidState,
+        dt: f64,
+        forcing: &mut dyn ImmersedForcing,
+    ) -> StepStats {
         let grid = &self.grid;
         let props = self.properties;
         let coefficients = Bdf2::new(dt, state.previous_dt);
@@ -238,6 +252,7 @@ impl FluidSolver {
             dt,
             &mut self.rhs,
         );
+        forcing.predict(grid, &mut self.rhs);
 
         if let ViscousSolve::Coupled(v) = &mut self.viscous {
             let previous = state.previous_dt.map(|_| &state.previous_velocity);
@@ -267,6 +282,9 @@ impl FluidSolver {
         };
 
         let viscous_done = clock.elapsed().as_secs_f64();
+        fill_velocity_ghosts(grid, &mut state.velocity);
+        forcing.correct(grid, &mut state.velocity, dt / coefficients.alpha[0]);
+        let forcing_done = clock.elapsed().as_secs_f64();
         let pressure = self.projection.project(
             grid,
             &mut state.velocity,
@@ -304,7 +322,8 @@ impl FluidSolver {
             seconds: PhaseSeconds {
                 explicit: explicit_done,
                 viscous: viscous_done - explicit_done,
-                projection: projection_done - viscous_done,
+                forcing: forcing_done - viscous_done,
+                projection: projection_done - forcing_done,
             },
         }
     }

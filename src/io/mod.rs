@@ -1,9 +1,12 @@
-//! Files: atomic writes, the time series CSV, VTK XML snapshots and their `.pvd` index.
+//! Files: atomic writes, the time series CSVs, VTK XML snapshots (fields and particles) and their
+//! `.pvd` index.
 
 mod atomic;
+mod particle_series;
 mod series;
 mod vtk;
 
 pub use atomic::write_atomic;
-pub use series::{SeriesRow, TimeSeries};
-pub use vtk::{write_pvd, write_rectilinear, CellArray};
+pub use particle_series::ParticleRow;
+pub use series::{CsvRow, SeriesRow, TimeSeries};
+pub use vtk::{write_points, write_pvd, write_rectilinear, VtkArray, PvdEntry};

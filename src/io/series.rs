@@ -1,5 +1,6 @@
 //! The run's time series: one CSV row every `output.series_every` steps, rewritten atomically
-//! (the whole file) each time it is flushed, so the file on disk is always complete.
+//! (the whole file) each time it is flushed, so the file on disk is always complete. The same
+//! mechanism writes any row type with a header ([`CsvRow`]), such as the per-particle series.
 
 use super::write_atomic;
 use serde::Serialize;
@@ -42,18 +43,33 @@ pub struct SeriesRow {
     /// Smallest and largest apparent viscosity at the cell centres [Pa s].
     pub min_viscosity: f64,
     pub max_viscosity: f64,
+    /// Extent of the yielded region around the first particle [m], from its centre: along
+    /// gravity (the largest $|\mathbf r\cdot\hat{\mathbf g}|$) and across it (the largest
+    /// distance from the gravity axis through the centre), over the yielded cells connected to
+    /// its surface. NaN without particles or without a yield stress.
+    pub envelope_along: f64,
+    pub envelope_across: f64,
     /// Wall time since the run started [s].
     pub wall_time: f64,
 }
 
-/// The rows so far and where they go.
-#[derive(Debug, Clone)]
-pub struct TimeSeries {
-    path: PathBuf,
-    rows: Vec<SeriesRow>,
+/// A row type with its CSV header (the header is written alone when there are no rows).
+pub trait CsvRow: Serialize {
+    const HEADER: &'static [&'static str];
 }
 
-impl TimeSeries {
+impl CsvRow for SeriesRow {
+    const HEADER: &'static [&'static str] = &HEADER;
+}
+
+/// The rows so far and where they go.
+#[derive(Debug, Clone)]
+pub struct TimeSeries<R = SeriesRow> {
+    path: PathBuf,
+    rows: Vec<R>,
+}
+
+impl<R: CsvRow> TimeSeries<R> {
     pub fn new(path: PathBuf) -> Self {
         TimeSeries {
             path,
@@ -61,11 +77,11 @@ impl TimeSeries {
         }
     }
 
-    pub fn push(&mut self, row: SeriesRow) {
+    pub fn push(&mut self, row: R) {
         self.rows.push(row);
     }
 
-    pub fn rows(&self) -> &[SeriesRow] {
+    pub fn rows(&self) -> &[R] {
         &self.rows
     }
 
@@ -73,7 +89,7 @@ impl TimeSeries {
     pub fn flush(&self) -> std::io::Result<()> {
         let mut writer = csv::Writer::from_writer(Vec::new());
         if self.rows.is_empty() {
-            writer.write_record(HEADER)?;
+            writer.write_record(R::HEADER)?;
         }
         for row in &self.rows {
             writer.serialize(row)?;
@@ -85,7 +101,7 @@ impl TimeSeries {
     }
 }
 
-const HEADER: [&str; 17] = [
+const HEADER: [&str; 19] = [
     "step",
     "time",
     "dt",
@@ -102,6 +118,8 @@ const HEADER: [&str; 17] = [
     "yielded_volume",
     "min_viscosity",
     "max_viscosity",
+    "envelope_along",
+    "envelope_across",
     "wall_time",
 ];
 

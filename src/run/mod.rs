@@ -2,25 +2,28 @@
 //!
 //! ```text
 //! write case.toml (resolved) → snapshot t = 0
-//! loop: Δt (fixed or CFL) → fluid step → series row → health check → snapshot → stop?
-//! final snapshot, timeseries.csv
+//! loop: Δt (fixed or CFL) → coupled step (fluid, IBM, spheres) → series rows → health check
+//!       → particle gaps → snapshot → stop?
+//! final snapshot, timeseries.csv, particles.csv
 //! ```
 //!
 //! A failed health check writes the last healthy state to `fields/last_good.vtr`, flushes the
-//! time series and returns [`RunError::Diverged`].
+//! time series and returns [`RunError::Diverged`]. A sphere closer than one cell to another or
+//! to a boundary (contacts are not modelled yet) ends the run with a final snapshot and
+//! [`RunError::Contact`].
 
 mod snapshot;
 
 pub use snapshot::{write_fields, Snapshots};
 
 use crate::config::{Case, CaseError, StepControl, StopControl};
-use crate::fluid::{
-    cfl_number, kinetic_energy, max_divergence, FluidSolver, FluidState, StepStats,
-    YieldDiagnostics,
-};
+use crate::fluid::{cfl_number, kinetic_energy, max_divergence, StepStats, YieldDiagnostics};
 use crate::grid::Field;
-use crate::io::{write_atomic, SeriesRow, TimeSeries};
-use crate::observe::{check_health, HealthFailure, HealthLimits};
+use crate::io::{write_atomic, ParticleRow, SeriesRow, TimeSeries};
+use crate::observe::{check_health, yielded_envelope, HealthFailure, HealthLimits};
+use crate::particles::{closest_approach, Approach};
+use crate::rheology::ViscosityLaw;
+use crate::simulation::Simulation;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -62,6 +65,13 @@ pub enum RunError {
         saved_step: u64,
         saved: PathBuf,
     },
+    #[error("stopped at step {step} (t = {time:.6e} s): {approach}, closer than one cell (Δx = {spacing:.3e} m); contacts are not modelled yet, so the run cannot go on (final state written to the fields)")]
+    Contact {
+        step: u64,
+        time: f64,
+        approach: Approach,
+        spacing: f64,
+    },
 }
 
 fn io_error(path: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
@@ -75,7 +85,13 @@ fn io_error(path: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
 const PROGRESS_SECONDS: f64 = 10.0;
 
 /// The files a run writes in its folder.
-const RUN_FILES: [&str; 4] = ["case.toml", "timeseries.csv", "fields.pvd", "fields"];
+const RUN_FILES: [&str; 5] = [
+    "case.toml",
+    "timeseries.csv",
+    "particles.csv",
+    "fields.pvd",
+    "fields",
+];
 
 /// Makes `out` ready for a new run. A folder that already holds a run is an error, unless
 /// `overwrite`, in which case that run's files (and only those) are removed first.
@@ -119,22 +135,35 @@ pub fn run_case(
     write_atomic(&case_path, case.to_toml().as_bytes()).map_err(io_error(&case_path))?;
 
     let grid = case.grid.clone();
-    let mut solver = FluidSolver::new(grid.clone(), case.fluid, case.solver);
-    let mut state = FluidState::at_rest(&grid);
+    let mut sim = Simulation::new(case);
+    let gravity = nalgebra::Vector3::from(case.gravity);
     let mut snapshots = Snapshots::new(out);
     let series_path = out.join("timeseries.csv");
     let mut series = TimeSeries::new(series_path.clone());
+    let particle_path = out.join("particles.csv");
+    let mut particle_series: TimeSeries<ParticleRow> = TimeSeries::new(particle_path.clone());
+    let has_particles = !sim.particles.is_empty();
+    let flush = |series: &TimeSeries, particle_series: &TimeSeries<ParticleRow>| {
+        series.flush().map_err(io_error(&series_path))?;
+        if has_particles {
+            particle_series.flush().map_err(io_error(&particle_path))?;
+        }
+        Ok::<(), RunError>(())
+    };
     let fields_dir = out.join("fields");
-    snapshots
-        .write_state(&grid, &state, &case.fluid.rheology)
-        .map_err(io_error(&fields_dir))?;
+    let snapshot = |snapshots: &mut Snapshots, sim: &Simulation| {
+        snapshots
+            .write_state(&grid, &sim.state, &case.fluid.rheology, &sim.particles, &sim.loads)
+            .map_err(io_error(&fields_dir))
+    };
+    snapshot(&mut snapshots, &sim)?;
     let limits = HealthLimits {
         max_cfl: case.health.max_cfl,
         max_divergence: case.health.max_divergence,
     };
     let mut last_good = LastGood {
-        velocity: state.velocity.clone(),
-        pressure: state.pressure.clone(),
+        velocity: sim.state.velocity.clone(),
+        pressure: sim.state.pressure.clone(),
         step: 0,
     };
     let interval = case.output.fields_interval;
@@ -143,11 +172,16 @@ pub fn run_case(
     } else {
         f64::INFINITY
     };
-    let mut yield_fields = YieldDiagnostics::new(&grid);
+    let mut observer = Observer {
+        yield_fields: YieldDiagnostics::new(&grid),
+        gravity,
+        started,
+    };
     let mut warned_unconverged = false;
     let mut last_progress = Instant::now();
 
     let reason = loop {
+        let state = &sim.state;
         match case.time.stop {
             StopControl::Steps(n) if state.step >= n => break StopReason::Steps,
             StopControl::EndTime(t_end) if state.time >= t_end * (1.0 - 1e-12) => {
@@ -158,7 +192,7 @@ pub fn run_case(
         let mut dt = match case.time.step {
             StepControl::Fixed(dt) => dt,
             StepControl::Cfl { cfl, dt_max } => {
-                solver.cfl_time_step(&state, cfl, dt_max)
+                sim.cfl_time_step(cfl, dt_max)
                     .ok_or_else(|| CaseError::Invalid {
                         file: case_path.display().to_string(),
                         key: "time.cfl".into(),
@@ -170,7 +204,8 @@ pub fn run_case(
         if let StopControl::EndTime(t_end) = case.time.stop {
             dt = dt.min(t_end - state.time);
         }
-        let stats = solver.step(&mut state, dt);
+        let stats = sim.step(dt).fluid;
+        let state = &sim.state;
         let converged = stats.pressure.converged && stats.viscous.converged;
         if !warned_unconverged && !converged {
             warned_unconverged = true;
@@ -198,8 +233,8 @@ pub fn run_case(
                     &case.fluid.rheology,
                 )
                 .map_err(io_error(&saved))?;
-                series.push(row(&solver, &state, &stats, started, &mut yield_fields));
-                series.flush().map_err(io_error(&series_path))?;
+                observer.record(&sim, &stats, &mut series, &mut particle_series);
+                flush(&series, &particle_series)?;
                 return Err(RunError::Diverged {
                     step: state.step,
                     time: state.time,
@@ -212,19 +247,31 @@ pub fn run_case(
             last_good.pressure.clone_from(&state.pressure);
             last_good.step = state.step;
         }
+        if let Some(approach) = closest_approach(&grid, &sim.particles) {
+            if approach.gap < grid.spacing[0] {
+                observer.record(&sim, &stats, &mut series, &mut particle_series);
+                flush(&series, &particle_series)?;
+                snapshot(&mut snapshots, &sim)?;
+                return Err(RunError::Contact {
+                    step: sim.state.step,
+                    time: sim.state.time,
+                    approach,
+                    spacing: grid.spacing[0],
+                });
+            }
+        }
+        let state = &sim.state;
         if series_due || steady {
-            series.push(row(&solver, &state, &stats, started, &mut yield_fields));
+            observer.record(&sim, &stats, &mut series, &mut particle_series);
             if series.rows().len() % 200 == 0 {
-                series.flush().map_err(io_error(&series_path))?;
+                flush(&series, &particle_series)?;
             }
         }
         let snapshot_due = state.time >= next_snapshot * (1.0 - 1e-12);
         if snapshot_due {
-            snapshots
-                .write_state(&grid, &state, &case.fluid.rheology)
-                .map_err(io_error(&fields_dir))?;
-            series.flush().map_err(io_error(&series_path))?;
-            while next_snapshot <= state.time * (1.0 + 1e-12) {
+            snapshot(&mut snapshots, &sim)?;
+            flush(&series, &particle_series)?;
+            while next_snapshot <= sim.state.time * (1.0 + 1e-12) {
                 next_snapshot += interval;
             }
         }
@@ -232,23 +279,21 @@ pub fn run_case(
             last_progress = Instant::now();
             progress(&format!(
                 "step {:>8}  t = {:.6e} s  dt = {:.3e} s  KE = {:.6e} J",
-                state.step,
-                state.time,
+                sim.state.step,
+                sim.state.time,
                 dt,
-                kinetic_energy(&grid, &state.velocity, case.fluid.density)
+                kinetic_energy(&grid, &sim.state.velocity, case.fluid.density)
             ));
         }
         if steady {
             break StopReason::Steady;
         }
     };
-    snapshots
-        .write_state(&grid, &state, &case.fluid.rheology)
-        .map_err(io_error(&fields_dir))?;
-    series.flush().map_err(io_error(&series_path))?;
+    snapshot(&mut snapshots, &sim)?;
+    flush(&series, &particle_series)?;
     Ok(RunReport {
-        steps: state.step,
-        time: state.time,
+        steps: sim.state.step,
+        time: sim.state.time,
         wall_time: started.elapsed().as_secs_f64(),
         reason,
         last: series.rows().last().copied(),
@@ -256,13 +301,68 @@ pub fn run_case(
     })
 }
 
+/// Computes the rows of the time series from the simulation.
+struct Observer {
+    yield_fields: YieldDiagnostics,
+    gravity: nalgebra::Vector3<f64>,
+    started: Instant,
+}
+
+impl Observer {
+    /// Appends a row to `series` and one per sphere to `particles`.
+    fn record(
+        &mut self,
+        sim: &Simulation,
+        stats: &StepStats,
+        series: &mut TimeSeries,
+        particles: &mut TimeSeries<ParticleRow>,
+    ) {
+        let state = &sim.state;
+        let mut row = row(sim, stats, self.started, &mut self.yield_fields);
+        if let Some(first) = sim.particles.first() {
+            if sim.solver.properties.rheology.yield_stress() > 0.0 {
+                let extent = yielded_envelope(
+                    sim.grid(),
+                    &self.yield_fields.yielded,
+                    first,
+                    self.gravity,
+                );
+                (row.envelope_along, row.envelope_across) = extent.unwrap_or((0.0, 0.0));
+            }
+        }
+        series.push(row);
+        for (i, (p, load)) in sim.particles.iter().zip(&sim.loads).enumerate() {
+            particles.push(ParticleRow {
+                step: state.step,
+                time: state.time,
+                particle: i,
+                x: p.position.x,
+                y: p.position.y,
+                z: p.position.z,
+                u: p.velocity.x,
+                v: p.velocity.y,
+                w: p.velocity.z,
+                omega_x: p.angular_velocity.x,
+                omega_y: p.angular_velocity.y,
+                omega_z: p.angular_velocity.z,
+                fx: load.force.x,
+                fy: load.force.y,
+                fz: load.force.z,
+                tx: load.torque.x,
+                ty: load.torque.y,
+                tz: load.torque.z,
+            });
+        }
+    }
+}
+
 fn row(
-    solver: &FluidSolver,
-    state: &FluidState,
+    sim: &Simulation,
     stats: &StepStats,
     started: Instant,
     yield_fields: &mut YieldDiagnostics,
 ) -> SeriesRow {
+    let (solver, state) = (&sim.solver, &sim.state);
     let grid = &solver.grid;
     let divergence = max_divergence(grid, &state.velocity);
     let summary = yield_fields.compute(grid, &state.velocity, &solver.properties.rheology);
@@ -283,6 +383,8 @@ fn row(
         yielded_volume: summary.yielded_volume,
         min_viscosity: summary.min_viscosity,
         max_viscosity: summary.max_viscosity,
+        envelope_along: f64::NAN,
+        envelope_across: f64::NAN,
         wall_time: started.elapsed().as_secs_f64(),
     }
 }

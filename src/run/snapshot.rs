@@ -1,19 +1,23 @@
 //! Field snapshots: cell-centred velocity $\bar u_c = \tfrac12(u_c|_- + u_c|_+)$, pressure,
 //! divergence and the yield diagnostics of `fluid::YieldDiagnostics` (strain-rate magnitude,
 //! apparent viscosity, stress invariant $|\tau|$, yielded mask $|\tau| > \tau_y$), as a VTK
-//! rectilinear grid, and the `.pvd` index of all snapshots.
+//! rectilinear grid; the particles as VTK poly data (one vertex per sphere with its diameter,
+//! density, velocity, angular velocity, force and torque: a Glyph filter scaled by `diameter`
+//! draws the spheres); and the `.pvd` index of all snapshots (fields part 0, particles part 1).
 
 use crate::fluid::{divergence_field, FluidState, YieldDiagnostics};
 use crate::grid::{Field, Grid};
-use crate::io::{write_pvd, write_rectilinear, CellArray};
+use crate::io::{write_points, write_pvd, write_rectilinear, PvdEntry, VtkArray};
+use crate::particles::{HydrodynamicLoad, Particle};
 use crate::rheology::Rheology;
 use std::path::{Path, PathBuf};
 
-/// The snapshots of one run: `fields/step_NNNNNNNN.vtr`, indexed by `fields.pvd`.
+/// The snapshots of one run: `fields/step_NNNNNNNN.vtr` (and `fields/particles_NNNNNNNN.vtp`
+/// when there are particles), indexed by `fields.pvd`.
 #[derive(Debug, Clone)]
 pub struct Snapshots {
     folder: PathBuf,
-    entries: Vec<(f64, String)>,
+    entries: Vec<PvdEntry>,
     last_step: Option<u64>,
 }
 
@@ -26,12 +30,15 @@ impl Snapshots {
         }
     }
 
-    /// Writes the state's fields and rewrites the index, unless this step is already written.
+    /// Writes the state's fields and particles and rewrites the index, unless this step is
+    /// already written.
     pub fn write_state(
         &mut self,
         grid: &Grid,
         state: &FluidState,
         law: &Rheology,
+        particles: &[Particle],
+        loads: &[HydrodynamicLoad],
     ) -> std::io::Result<()> {
         if self.last_step == Some(state.step) {
             return Ok(());
@@ -44,7 +51,20 @@ impl Snapshots {
             &state.pressure,
             law,
         )?;
-        self.entries.push((state.time, relative));
+        self.entries.push(PvdEntry {
+            time: state.time,
+            part: 0,
+            file: relative,
+        });
+        if !particles.is_empty() {
+            let relative = format!("fields/particles_{:08}.vtp", state.step);
+            write_particles(&self.folder.join(&relative), particles, loads)?;
+            self.entries.push(PvdEntry {
+                time: state.time,
+                part: 1,
+                file: relative,
+            });
+        }
         self.last_step = Some(state.step);
         write_pvd(&self.folder.join("fields.pvd"), &self.entries)
     }
@@ -98,41 +118,77 @@ pub fn write_fields(
         path,
         [&coordinates[0], &coordinates[1], &coordinates[2]],
         &[
-            CellArray {
+            VtkArray {
                 name: "velocity",
                 components: 3,
                 values: &centred,
             },
-            CellArray {
+            VtkArray {
                 name: "pressure",
                 components: 1,
                 values: &p,
             },
-            CellArray {
+            VtkArray {
                 name: "divergence",
                 components: 1,
                 values: &div,
             },
-            CellArray {
+            VtkArray {
                 name: "shear_rate",
                 components: 1,
                 values: &shear_rate,
             },
-            CellArray {
+            VtkArray {
                 name: "viscosity",
                 components: 1,
                 values: &viscosity,
             },
-            CellArray {
+            VtkArray {
                 name: "stress_invariant",
                 components: 1,
                 values: &stress,
             },
-            CellArray {
+            VtkArray {
                 name: "yielded",
                 components: 1,
                 values: &yielded,
             },
+        ],
+    )
+}
+
+/// Writes one `.vtp` file of the spheres and their loads.
+pub fn write_particles(
+    path: &Path,
+    particles: &[Particle],
+    loads: &[HydrodynamicLoad],
+) -> std::io::Result<()> {
+    let points: Vec<[f64; 3]> = particles.iter().map(|p| p.position.into()).collect();
+    let scalar = |f: fn(&Particle) -> f64| particles.iter().map(f).collect::<Vec<f64>>();
+    let vector = |v: &mut dyn Iterator<Item = nalgebra::Vector3<f64>>| {
+        v.flat_map(|x| [x.x, x.y, x.z]).collect::<Vec<f64>>()
+    };
+    let diameter = scalar(|p| p.diameter);
+    let density = scalar(|p| p.density);
+    let velocity = vector(&mut particles.iter().map(|p| p.velocity));
+    let angular = vector(&mut particles.iter().map(|p| p.angular_velocity));
+    let force = vector(&mut loads.iter().map(|l| l.force));
+    let torque = vector(&mut loads.iter().map(|l| l.torque));
+    let array = |name, components, values| VtkArray {
+        name,
+        components,
+        values,
+    };
+    write_points(
+        path,
+        &points,
+        &[
+            array("diameter", 1, &diameter),
+            array("density", 1, &density),
+            array("velocity", 3, &velocity),
+            array("angular_velocity", 3, &angular),
+            array("force", 3, &force),
+            array("torque", 3, &torque),
         ],
     )
 }

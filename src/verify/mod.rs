@@ -7,6 +7,7 @@ mod channel;
 mod multigrid;
 mod taylor_green;
 mod yield_stress;
+mod zick_homsy;
 
 pub use cavity::{ghia_re1000_centreline, ghia_re100_centreline, GHIA_RE1000_U, GHIA_RE100_U};
 pub use channel::{couette_profile, free_slip_half_channel, poiseuille_profile};
@@ -16,6 +17,11 @@ pub use yield_stress::{
     bingham_arrest_and_startup, bingham_contrast_1e6, bingham_couette_linear, hb_poiseuille,
     hb_poiseuille_flow_rate, hb_poiseuille_plug_width, hb_poiseuille_profile,
     hb_regularisation_error, power_law_poiseuille_order, steady_channel, HbErrors, HbPoiseuille,
+};
+
+pub use zick_homsy::{
+    array_drag, zick_homsy_case, zick_homsy_k_phi_0027, zick_homsy_k_phi_0125,
+    zick_homsy_k_phi_0343, zick_homsy_resolution, ArrayDrag, ZICK_HOMSY,
 };
 
 use serde::Serialize;
@@ -162,6 +168,30 @@ pub fn registry() -> Vec<Case> {
             quick: false,
             summary: "lid-driven cavity Re 1000, 128², u on x = 0.5 vs Ghia et al. 1982 (≤ 0.02)",
             run: ghia_re1000_centreline,
+        },
+        Case {
+            name: "zick_homsy_k_phi_0027",
+            quick: false,
+            summary: "Stokes drag of a simple-cubic array, φ = 0.027, 32³ (K within 2 %)",
+            run: zick_homsy_k_phi_0027,
+        },
+        Case {
+            name: "zick_homsy_k_phi_0125",
+            quick: false,
+            summary: "Stokes drag of a simple-cubic array, φ = 0.125, 32³ (K within 2 %)",
+            run: zick_homsy_k_phi_0125,
+        },
+        Case {
+            name: "zick_homsy_k_phi_0343",
+            quick: false,
+            summary: "Stokes drag of a simple-cubic array, φ = 0.343, 32³ (K within 5 %)",
+            run: zick_homsy_k_phi_0343,
+        },
+        Case {
+            name: "zick_homsy_resolution",
+            quick: false,
+            summary: "array drag error falls with d/h, φ = 0.125, 16³ and 32³",
+            run: zick_homsy_resolution,
         },
     ]
 }

@@ -1,0 +1,27 @@
+//! The hook through which an immersed boundary forces the fluid inside one step.
+//!
+//! With the predictor $u^*$ from the viscous solve of
+//! $\frac{\alpha_0 u^* + \dots}{\Delta t} = \dots + \mathbf f^\text{est}$ and the projection that
+//! follows, a direct-forcing method acts twice: it adds an estimate $\mathbf f^\text{est}$ of its
+//! force density to the right-hand side before the viscous solve (`predict`), and it corrects
+//! the predictor, $u^{**} = u^* + \tau\,\Delta\mathbf f$ with $\tau = \Delta t/\alpha_0$, so that
+//! the velocity at its markers is the prescribed one (`correct`). The projection then acts on
+//! $u^{**}$.
+
+use crate::grid::{Field, Grid};
+
+/// A body force that depends on the flow it forces (an immersed boundary).
+pub trait ImmersedForcing {
+    /// Adds the force-density estimate [m/s²] to the right-hand side of each component.
+    fn predict(&mut self, grid: &Grid, rhs: &mut [Field; 3]);
+    /// Corrects the predicted velocity in place (ghosts filled on entry); `tau` = Δt/α₀ [s].
+    fn correct(&mut self, grid: &Grid, velocity: &mut [Field; 3], tau: f64);
+}
+
+/// No immersed boundary.
+pub struct NoForcing;
+
+impl ImmersedForcing for NoForcing {
+    fn predict(&mut self, _: &Grid, _: &mut [Field; 3]) {}
+    fn correct(&mut self, _: &Grid, _: &mut [Field; 3], _: f64) {}
+}

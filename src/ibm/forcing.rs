@@ -1,0 +1,217 @@
+//! Multi-direct forcing of rigid spheres (Uhlmann 2005; Luo et al. 2007; Breugem 2012).
+//!
+//! Each sphere carries Lagrangian forces $\mathbf F_l$ [m/s²] at its markers
+//! $\mathbf X_l = \mathbf X + \mathbf r_l$, whose rigid-body velocity is
+//! $\mathbf U_l^d = \mathbf U + \boldsymbol\Omega\times\mathbf r_l$. In a step:
+//!
+//! 1. `predict`: the forces of the previous step, carried with the sphere, are spread into the
+//!    right-hand side, $\mathbf f^\text{est} = \sum_l \mathbf F_l\,\delta_h(\mathbf x - \mathbf X_l)
+//!    \,\Delta V_l$, so that a steady state does not depend on $\Delta t$;
+//! 2. `correct`, $N_s$ times: $\Delta\mathbf F_l = (\mathbf U_l^d - \mathbf U(\mathbf X_l))/\tau$
+//!    with $\mathbf U(\mathbf X_l)$ interpolated from the current velocity, $\mathbf F_l
+//!    \mathrel{+}= \Delta\mathbf F_l$, and $u \mathrel{+}= \tau\sum_l\Delta\mathbf F_l\,
+//!    \delta_h\,\Delta V_l$; then the inner momenta $\mathbf I$, $\mathbf L$ of the forced field.
+//!
+//! [`ImmersedSpheres::loads`] turns the forces and the change of the inner momenta into the
+//! hydrodynamic force and torque of `particles::rigid_body`. Marker work is proportional to the
+//! number of markers: each touches its own $3^3$ nodes per component.
+
+use super::inner::inner_momentum;
+use super::markers::SphereMarkers;
+use super::stencil::Stencil;
+use crate::fluid::ImmersedForcing;
+use crate::grid::{fill_velocity_ghosts, Field, Grid};
+use crate::particles::{HydrodynamicLoad, Particle};
+use nalgebra::Vector3;
+use rayon::prelude::*;
+
+/// Settings of the immersed boundary.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IbmSettings {
+    /// $N_s$, forcing iterations per step.
+    pub forcing_iterations: usize,
+    /// $r_d$, inward retraction of the markers in grid spacings.
+    pub retraction: f64,
+}
+
+impl Default for IbmSettings {
+    fn default() -> Self {
+        IbmSettings {
+            forcing_iterations: 2,
+            retraction: 0.3,
+        }
+    }
+}
+
+/// One sphere as the immersed boundary sees it.
+#[derive(Debug, Clone)]
+struct Body {
+    /// Index into `ImmersedSpheres::marker_sets`.
+    markers: usize,
+    radius: f64,
+    volume: f64,
+    centre: Vector3<f64>,
+    velocity: Vector3<f64>,
+    angular_velocity: Vector3<f64>,
+    /// $\mathbf F_l$ [m/s²].
+    forces: Vec<Vector3<f64>>,
+    /// $\Delta\mathbf F_l$ of the current forcing iteration.
+    increments: Vec<Vector3<f64>>,
+    /// $\mathbf I$, $\mathbf L$ of the last forced field, and of the one before.
+    inner: (Vector3<f64>, Vector3<f64>),
+    inner_before: (Vector3<f64>, Vector3<f64>),
+}
+
+/// The immersed spheres of a run and their marker forces.
+#[derive(Debug, Clone)]
+pub struct ImmersedSpheres {
+    pub settings: IbmSettings,
+    fluid_density: f64,
+    /// Marker sets by diameter (spheres of one diameter share one).
+    marker_sets: Vec<(f64, SphereMarkers)>,
+    bodies: Vec<Body>,
+}
+
+impl ImmersedSpheres {
+    /// The spheres `particles` in the fluid `velocity` (their inner momenta start from it).
+    pub fn new(
+        grid: &Grid,
+        particles: &[Particle],
+        velocity: &[Field; 3],
+        fluid_density: f64,
+        settings: IbmSettings,
+    ) -> Self {
+        let h = grid.spacing[0];
+        let mut marker_sets: Vec<(f64, SphereMarkers)> = Vec::new();
+        let bodies = particles
+            .iter()
+            .map(|p| {
+                let set = match marker_sets.iter().position(|(d, _)| *d == p.diameter) {
+                    Some(s) => s,
+                    None => {
+                        let markers = SphereMarkers::new(p.radius(), h, settings.retraction);
+                        marker_sets.push((p.diameter, markers));
+                        marker_sets.len() - 1
+                    }
+                };
+                let count = marker_sets[set].1.offsets.len();
+                let inner = inner_momentum(grid, velocity, &p.position, p.radius());
+                Body {
+                    markers: set,
+                    radius: p.radius(),
+                    volume: p.volume(),
+                    centre: p.position,
+                    velocity: p.velocity,
+                    angular_velocity: p.angular_velocity,
+                    forces: vec![Vector3::zeros(); count],
+                    increments: vec![Vector3::zeros(); count],
+                    inner,
+                    inner_before: inner,
+                }
+            })
+            .collect();
+        ImmersedSpheres {
+            settings,
+            fluid_density,
+            marker_sets,
+            bodies,
+        }
+    }
+
+    /// Number of markers over all spheres.
+    pub fn marker_count(&self) -> usize {
+        self.bodies
+            .iter()
+            .map(|b| self.marker_sets[b.markers].1.offsets.len())
+            .sum()
+    }
+
+    /// Takes the spheres' positions and velocities at the start of a step.
+    pub fn follow(&mut self, particles: &[Particle]) {
+        for (body, p) in self.bodies.iter_mut().zip(particles) {
+            body.centre = p.position;
+            body.velocity = p.velocity;
+            body.angular_velocity = p.angular_velocity;
+        }
+    }
+
+    /// The hydrodynamic load on every sphere after a step of `dt` (see `particles::rigid_body`),
+    /// with gravity `g` [m/s²].
+    pub fn loads(&mut self, dt: f64, g: Vector3<f64>) -> Vec<HydrodynamicLoad> {
+        let rho = self.fluid_density;
+        self.bodies
+            .iter_mut()
+            .map(|body| {
+                let markers = &self.marker_sets[body.markers].1;
+                let (mut force, mut torque) = (Vector3::zeros(), Vector3::zeros());
+                for (r, f) in markers.offsets.iter().zip(&body.forces) {
+                    force -= f;
+                    torque -= r.cross(f);
+                }
+                let (i_now, l_now) = body.inner;
+                let (i_before, l_before) = body.inner_before;
+                body.inner_before = body.inner;
+                HydrodynamicLoad {
+                    force: rho * markers.volume * force + rho * (i_now - i_before) / dt
+                        - rho * body.volume * g,
+                    torque: rho * markers.volume * torque + rho * (l_now - l_before) / dt,
+                }
+            })
+            .collect()
+    }
+
+    /// Spreads `value(body, marker)` (a vector per marker, scaled by $\Delta V_l/h^3$) into
+    /// `fields`, marker by marker in a fixed order.
+    fn spread(
+        &self,
+        grid: &Grid,
+        fields: &mut [Field; 3],
+        value: impl Fn(&Body, usize) -> Vector3<f64>,
+    ) {
+        let layouts: [_; 3] = std::array::from_fn(|c| grid.face_layout(c));
+        let scale = 1.0 / grid.cell_volume();
+        for body in &self.bodies {
+            let markers = &self.marker_sets[body.markers].1;
+            for (l, r) in markers.offsets.iter().enumerate() {
+                let v = value(body, l) * markers.volume * scale;
+                let point = body.centre + r;
+                for (c, field) in fields.iter_mut().enumerate() {
+                    Stencil::new(grid, &layouts[c], c, &point).spread(field, v[c]);
+                }
+            }
+        }
+    }
+}
+
+impl ImmersedForcing for ImmersedSpheres {
+    fn predict(&mut self, grid: &Grid, rhs: &mut [Field; 3]) {
+        self.spread(grid, rhs, |body, l| body.forces[l]);
+    }
+
+    fn correct(&mut self, grid: &Grid, velocity: &mut [Field; 3], tau: f64) {
+        let layouts: [_; 3] = std::array::from_fn(|c| grid.face_layout(c));
+        for _ in 0..self.settings.forcing_iterations {
+            let field = &*velocity;
+            let sets = &self.marker_sets;
+            self.bodies.par_iter_mut().for_each(|body| {
+                let markers = &sets[body.markers].1;
+                for (l, r) in markers.offsets.iter().enumerate() {
+                    let point = body.centre + r;
+                    let wanted = body.velocity + body.angular_velocity.cross(r);
+                    let here = Vector3::from_fn(|c, _| {
+                        Stencil::new(grid, &layouts[c], c, &point).interpolate(&field[c])
+                    });
+                    let increment = (wanted - here) / tau;
+                    body.increments[l] = increment;
+                    body.forces[l] += increment;
+                }
+            });
+            self.spread(grid, velocity, |body, l| tau * body.increments[l]);
+            fill_velocity_ghosts(grid, velocity);
+        }
+        let field = &*velocity;
+        self.bodies.par_iter_mut().for_each(|body| {
+            body.inner = inner_momentum(grid, field, &body.centre, body.radius);
+        });
+    }
+}

@@ -1,0 +1,116 @@
+//! The coupled time step of fluid and resolved spheres, in algorithm order:
+//!
+//! ```text
+//! IBM takes Xⁿ, Uⁿ, Ωⁿ → fluid step (advection, viscous solve with the force estimate,
+//! multi-direct forcing, projection) → hydrodynamic loads from the marker forces and the inner
+//! momenta → rigid-body update to Xⁿ⁺¹, Uⁿ⁺¹, Ωⁿ⁺¹ (positions wrapped into periodic axes)
+//! ```
+//!
+//! A case without particles is the fluid step alone.
+
+use crate::config::Case;
+use crate::fluid::{FluidSolver, FluidState, StepStats};
+use crate::grid::Grid;
+use crate::ibm::ImmersedSpheres;
+use crate::particles::{advance, HydrodynamicLoad, Particle};
+use nalgebra::Vector3;
+use std::time::Instant;
+
+/// Fluid, spheres and their coupling.
+#[derive(Debug, Clone)]
+pub struct Simulation {
+    pub solver: FluidSolver,
+    pub state: FluidState,
+    pub particles: Vec<Particle>,
+    /// The load of the last step on each sphere (zero before the first).
+    pub loads: Vec<HydrodynamicLoad>,
+    ibm: Option<ImmersedSpheres>,
+    gravity: Vector3<f64>,
+}
+
+/// What a coupled step did.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CoupledStats {
+    pub fluid: StepStats,
+    /// Wall time of the load and rigid-body update [s].
+    pub particle_seconds: f64,
+}
+
+impl Simulation {
+    /// The case's fluid at rest with its spheres.
+    pub fn new(case: &Case) -> Self {
+        let solver = FluidSolver::new(case.grid.clone(), case.fluid, case.solver);
+        let state = FluidState::at_rest(&case.grid);
+        let particles = case.particles.clone();
+        let ibm = (!particles.is_empty()).then(|| {
+            ImmersedSpheres::new(
+                &case.grid,
+                &particles,
+                &state.velocity,
+                case.fluid.density,
+                case.ibm,
+            )
+        });
+        Simulation {
+            loads: vec![HydrodynamicLoad::default(); particles.len()],
+            solver,
+            state,
+            particles,
+            ibm,
+            gravity: Vector3::from(case.gravity),
+        }
+    }
+
+    pub fn grid(&self) -> &Grid {
+        &self.solver.grid
+    }
+
+    /// Markers over all spheres.
+    pub fn marker_count(&self) -> usize {
+        self.ibm.as_ref().map_or(0, ImmersedSpheres::marker_count)
+    }
+
+    /// The CFL-limited step of the fluid, also bounded by the spheres' speeds.
+    pub fn cfl_time_step(&self, cfl: f64, dt_max: Option<f64>) -> Option<f64> {
+        let fluid = self.solver.cfl_time_step(&self.state, cfl, dt_max);
+        let grid = self.grid();
+        let rate = self
+            .particles
+            .iter()
+            .map(|p| (0..3).map(|a| p.velocity[a].abs() / grid.spacing[a]).sum::<f64>())
+            .fold(0.0, f64::max);
+        let particles = (rate > 0.0).then(|| cfl / rate);
+        match (fluid, particles) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        }
+    }
+
+    /// Advances fluid and spheres by `dt`.
+    pub fn step(&mut self, dt: f64) -> CoupledStats {
+        let Some(ibm) = self.ibm.as_mut() else {
+            let fluid = self.solver.step(&mut self.state, dt);
+            return CoupledStats {
+                fluid,
+                particle_seconds: 0.0,
+            };
+        };
+        ibm.follow(&self.particles);
+        let fluid = self.solver.step_forced(&mut self.state, dt, ibm);
+        let clock = Instant::now();
+        self.loads = ibm.loads(dt, self.gravity);
+        let grid = &self.solver.grid;
+        for (p, load) in self.particles.iter_mut().zip(&self.loads) {
+            advance(p, load, self.gravity, dt);
+            for a in (0..3).filter(|&a| grid.is_periodic(a)) {
+                let length = grid.cells[a] as f64 * grid.spacing[a];
+                let offset = p.position[a] - grid.origin[a];
+                p.position[a] = grid.origin[a] + offset.rem_euclid(length);
+            }
+        }
+        CoupledStats {
+            fluid,
+            particle_seconds: clock.elapsed().as_secs_f64(),
+        }
+    }
+}

@@ -7,12 +7,21 @@
 //! ```
 //!
 //! A case without particles is the fluid step alone.
+//!
+//! The time step: the fluid's CFL step, the spheres' own CFL bound $C h / \sum_d |U_d|$, and,
+//! for free spheres, their Stokes relaxation time in the most viscous state of the fluid,
+//! $\Delta t \le \tau_p = \rho_p d^2 / (18\,\mu(\dot\gamma \to 0))$. The coupling of the
+//! sphere's velocity to the viscous stress is explicit, and a step longer than $\tau_p$ makes it
+//! overshoot (seen as a sphere thrown out of an unyielded Bingham fluid at $\Delta t/\tau_p \approx
+//! 10^3$). With a regularised yield stress the plateau viscosity is large, so this bound is what
+//! limits yield-stress settling runs until the coupling is made implicit.
 
 use crate::config::Case;
 use crate::fluid::{FluidSolver, FluidState, StepStats};
 use crate::grid::Grid;
 use crate::ibm::ImmersedSpheres;
-use crate::particles::{advance, HydrodynamicLoad, Particle};
+use crate::particles::{advance, HydrodynamicLoad, Motion, Particle};
+use crate::rheology::ViscosityLaw;
 use nalgebra::Vector3;
 use std::time::Instant;
 
@@ -37,10 +46,10 @@ pub struct CoupledStats {
 }
 
 impl Simulation {
-    /// The case's fluid at rest with its spheres.
+    /// The case's fluid at rest (in hydrostatic balance) with its spheres.
     pub fn new(case: &Case) -> Self {
         let solver = FluidSolver::new(case.grid.clone(), case.fluid, case.solver);
-        let state = FluidState::at_rest(&case.grid);
+        let state = FluidState::hydrostatic(&case.grid, &case.fluid);
         let particles = case.particles.clone();
         let ibm = (!particles.is_empty()).then(|| {
             ImmersedSpheres::new(
@@ -70,16 +79,26 @@ impl Simulation {
         self.ibm.as_ref().map_or(0, ImmersedSpheres::marker_count)
     }
 
-    /// The CFL-limited step of the fluid, also bounded by the spheres' speeds.
+    /// The CFL-limited step of the fluid, also bounded by the spheres' speeds and relaxation
+    /// times (see the module doc).
     pub fn cfl_time_step(&self, cfl: f64, dt_max: Option<f64>) -> Option<f64> {
         let fluid = self.solver.cfl_time_step(&self.state, cfl, dt_max);
         let grid = self.grid();
         let rate = self
             .particles
             .iter()
-            .map(|p| (0..3).map(|a| p.velocity[a].abs() / grid.spacing[a]).sum::<f64>())
+            .map(|p| {
+                (0..3)
+                    .map(|a| p.velocity[a].abs() / grid.spacing[a])
+                    .sum::<f64>()
+            })
             .fold(0.0, f64::max);
-        let particles = (rate > 0.0).then(|| cfl / rate);
+        let mut particles = (rate > 0.0).then(|| cfl / rate);
+        let mu = self.solver.properties.rheology.apparent_viscosity(0.0);
+        for p in self.particles.iter().filter(|p| p.motion == Motion::Free) {
+            let relaxation = p.density * p.diameter * p.diameter / (18.0 * mu);
+            particles = Some(particles.map_or(relaxation, |dt: f64| dt.min(relaxation)));
+        }
         match (fluid, particles) {
             (Some(a), Some(b)) => Some(a.min(b)),
             (a, b) => a.or(b),

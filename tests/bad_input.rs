@@ -2,7 +2,7 @@
 //! never a panic (issue 2, "Bad input").
 
 mod common;
-use common::{settle, SMALL_CAVITY};
+use common::{settle, SMALL_CAVITY, SMALL_SETTLING};
 
 /// (what is wrong, the TOML edit as (from, to) on the small cavity, text the message must name)
 const CASES: &[(&str, (&str, &str), &str)] = &[
@@ -259,4 +259,111 @@ fn bad_arguments_exit_2() {
     let dir = tempfile::tempdir().unwrap();
     let out = settle(&["run", "case.toml", "--threads", "0"], dir.path());
     assert_eq!(out.status.code(), Some(2));
+}
+
+/// (what is wrong, the `[[particles]]` block replacing the valid one, text the message must name)
+const PARTICLE_CASES: &[(&str, &str, &str)] = &[
+    (
+        "overlapping spheres",
+        "[[particles]]\ndiameter = 0.008\ndensity = 1500.0\nposition = [0.008, 0.012, 0.016]\n[[particles]]\ndiameter = 0.008\ndensity = 1500.0\nposition = [0.014, 0.012, 0.016]",
+        "particles[1].position must not overlap particles[0]",
+    ),
+    (
+        "spheres closer than one cell",
+        "[[particles]]\ndiameter = 0.008\ndensity = 1500.0\nposition = [0.006, 0.012, 0.016]\n[[particles]]\ndiameter = 0.008\ndensity = 1500.0\nposition = [0.0145, 0.012, 0.016]",
+        "particles[1].position must keep at least one cell",
+    ),
+    (
+        "sphere crossing a wall",
+        "[[particles]]\ndiameter = 0.008\ndensity = 1500.0\nposition = [0.002, 0.012, 0.016]",
+        "particles[0].position[0] must keep the sphere inside the domain along x",
+    ),
+    (
+        "sphere outside the domain",
+        "[[particles]]\ndiameter = 0.008\ndensity = 1500.0\nposition = [0.012, 0.012, 0.5]",
+        "particles[0].position[2]",
+    ),
+    (
+        "sphere touching the wall within a cell",
+        "[[particles]]\ndiameter = 0.008\ndensity = 1500.0\nposition = [0.0045, 0.012, 0.016]",
+        "from the x_min boundary",
+    ),
+    (
+        "fewer than 8 cells per diameter",
+        "[[particles]]\ndiameter = 0.006\ndensity = 1500.0\nposition = [0.012, 0.012, 0.016]",
+        "particles[0].diameter must span at least 8 cells",
+    ),
+    (
+        "negative density",
+        "[[particles]]\ndiameter = 0.008\ndensity = -1.0\nposition = [0.012, 0.012, 0.016]",
+        "particles[0].density must be > 0",
+    ),
+    (
+        "unknown motion",
+        "[[particles]]\ndiameter = 0.008\ndensity = 1500.0\nposition = [0.012, 0.012, 0.016]\nmotion = \"towed\"",
+        "particles[0].motion",
+    ),
+    (
+        "a fixed sphere with a velocity",
+        "[[particles]]\ndiameter = 0.008\ndensity = 1500.0\nposition = [0.012, 0.012, 0.016]\nmotion = \"fixed\"\nvelocity = [0.0, 0.0, 1.0]",
+        "particles[0].velocity must be left out (or zero) for a fixed particle",
+    ),
+    (
+        "misspelt particle key",
+        "[[particles]]\ndiameter = 0.008\ndensity = 1500.0\ncentre = [0.012, 0.012, 0.016]",
+        "centre",
+    ),
+    (
+        "a packing that cannot be reached",
+        "[packing]\nseed = 1\nvolume_fraction = 0.45\n[[packing.species]]\ndiameter = 0.008\ndensity = 1500.0",
+        "packing.volume_fraction must be reachable",
+    ),
+    (
+        "packing shares that do not sum to one",
+        "[packing]\nvolume_fraction = 0.05\n[[packing.species]]\ndiameter = 0.008\ndensity = 1500.0\nshare = 0.5\n[[packing.species]]\ndiameter = 0.009\ndensity = 1500.0\nshare = 0.3",
+        "packing.species must have shares that sum to 1",
+    ),
+    (
+        "forcing iterations out of range",
+        "[ibm]\nforcing_iterations = 0\n[[particles]]\ndiameter = 0.008\ndensity = 1500.0\nposition = [0.012, 0.012, 0.016]",
+        "ibm.forcing_iterations must be in 1..=20",
+    ),
+];
+
+#[test]
+fn invalid_particles_exit_2_naming_the_key_and_the_rule() {
+    let dir = tempfile::tempdir().unwrap();
+    let valid = SMALL_SETTLING
+        .find("[[particles]]")
+        .expect("the small settling case lists its particle");
+    for (i, (what, block, expected)) in PARTICLE_CASES.iter().enumerate() {
+        let text = format!("{}{block}\n", &SMALL_SETTLING[..valid]);
+        let name = format!("particles_{i:02}.toml");
+        std::fs::write(dir.path().join(&name), text).unwrap();
+        let out = settle(&["run", &name, "--out", &format!("out_{i:02}")], dir.path());
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{what}: {stderr}");
+        assert_eq!(stderr.lines().count(), 1, "{what}: {stderr}");
+        assert!(
+            stderr.contains(expected),
+            "{what}: expected `{expected}` in: {stderr}"
+        );
+    }
+}
+
+#[test]
+fn particles_on_non_cubic_cells_exit_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = SMALL_SETTLING.replace(
+        "size = [0.024, 0.024, 0.032]",
+        "size = [0.024, 0.03, 0.032]",
+    );
+    std::fs::write(dir.path().join("stretched.toml"), text).unwrap();
+    let out = settle(&["run", "stretched.toml"], dir.path());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("domain.size must give cubic cells"),
+        "{stderr}"
+    );
 }

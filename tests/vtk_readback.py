@@ -51,14 +51,32 @@ def pvd(path):
     root = ET.parse(path).getroot()
     entries = root.find("Collection").findall("DataSet")
     assert len(entries) >= 2, "initial and final snapshots expected"
-    times = [float(e.get("timestep")) for e in entries]
+    times = sorted({float(e.get("timestep")) for e in entries})
     assert times == sorted(times) and times[0] == 0.0, times
     for e in entries:
-        grid = read(os.path.join(os.path.dirname(path), e.get("file")))
+        file = os.path.join(os.path.dirname(path), e.get("file"))
+        if e.get("part") == "1":
+            particles(file)
+            continue
+        assert e.get("part") == "0", e.get("part")
+        grid = read(file)
         a = arrays(grid)
         assert set(a) == {"velocity", "pressure", "divergence", "shear_rate", "viscosity", "stress_invariant", "yielded"}, set(a)
         assert a["velocity"].shape == (grid.GetNumberOfCells(), 3)
     print(f"{len(entries)} snapshots open, times {times}")
+
+
+def particles(path):
+    reader = vtk.vtkXMLPolyDataReader()
+    reader.SetFileName(path)
+    reader.Update()
+    poly = reader.GetOutput()
+    n = poly.GetNumberOfPoints()
+    assert n > 0 and poly.GetNumberOfVerts() == n, (path, n, poly.GetNumberOfVerts())
+    data = poly.GetPointData()
+    a = {data.GetArrayName(i): vtk_to_numpy(data.GetArray(i)) for i in range(data.GetNumberOfArrays())}
+    assert set(a) == {"diameter", "density", "velocity", "angular_velocity", "force", "torque"}, set(a)
+    assert a["velocity"].shape == (n, 3) and (a["diameter"] > 0).all()
 
 
 if __name__ == "__main__":

@@ -2,7 +2,7 @@
 //! with known values survives the round trip, and every file of a run's `.pvd` opens.
 
 mod common;
-use common::{settle, SMALL_CAVITY};
+use common::{settle, SMALL_CAVITY, SMALL_SETTLING};
 use settle::grid::{Boundary, Field, Grid};
 use std::process::Command;
 
@@ -95,6 +95,30 @@ fn every_snapshot_of_a_run_opens_in_vtk() {
         out.status.success(),
         "{}",
         String::from_utf8_lossy(&out.stderr)
+    );
+    python(
+        "pvd",
+        &[dir.path().join("run/fields.pvd").to_str().unwrap()],
+    );
+}
+
+#[test]
+fn particle_snapshots_open_in_vtk_in_the_same_series() {
+    if !require_vtk() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("settling.toml"), SMALL_SETTLING).unwrap();
+    let out = settle(&["run", "settling.toml", "--out", "run"], dir.path());
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let index = std::fs::read_to_string(dir.path().join("run/fields.pvd")).unwrap();
+    assert!(
+        index.contains(r#"part="1" file="fields/particles_00000000.vtp""#),
+        "{index}"
     );
     python(
         "pvd",

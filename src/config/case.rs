@@ -162,7 +162,11 @@ fn raw_particle(p: &Particle) -> RawParticle {
         position: array(&p.position),
         velocity: (p.motion != Motion::Fixed).then(|| [p.velocity.x, p.velocity.y, p.velocity.z]),
         angular_velocity: (p.motion != Motion::Fixed).then(|| {
-            [p.angular_velocity.x, p.angular_velocity.y, p.angular_velocity.z]
+            [
+                p.angular_velocity.x,
+                p.angular_velocity.y,
+                p.angular_velocity.z,
+            ]
         }),
         motion: Some(p.motion.name().into()),
     }

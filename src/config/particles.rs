@@ -122,11 +122,7 @@ fn ibm_settings(rules: &Rules, raw: Option<&RawIbm>) -> Result<IbmSettings, Case
     }
     let retraction = raw.retraction.unwrap_or(defaults.retraction);
     if !(retraction.is_finite() && (0.0..=0.5).contains(&retraction)) {
-        return Err(rules.invalid(
-            "ibm.retraction",
-            "be in [0, 0.5] grid cells",
-            retraction,
-        ));
+        return Err(rules.invalid("ibm.retraction", "be in [0, 0.5] grid cells", retraction));
     }
     Ok(IbmSettings {
         forcing_iterations: iterations as usize,
@@ -134,7 +130,12 @@ fn ibm_settings(rules: &Rules, raw: Option<&RawIbm>) -> Result<IbmSettings, Case
     })
 }
 
-fn particle(rules: &Rules, i: usize, raw: &RawParticle, grid: &Grid) -> Result<Particle, CaseError> {
+fn particle(
+    rules: &Rules,
+    i: usize,
+    raw: &RawParticle,
+    grid: &Grid,
+) -> Result<Particle, CaseError> {
     let key = |name: &str| format!("particles[{i}].{name}");
     let diameter = rules.positive(&key("diameter"), raw.diameter, "m")?;
     rules.resolved(&key("diameter"), diameter, grid.spacing[0])?;
@@ -163,12 +164,22 @@ fn particle(rules: &Rules, i: usize, raw: &RawParticle, grid: &Grid) -> Result<P
                 return Err(rules.invalid(
                     &key("velocity"),
                     "be left out (or zero) for a fixed particle",
-                    format!("{:?}, angular {:?}", velocity.as_slice(), angular.as_slice()),
+                    format!(
+                        "{:?}, angular {:?}",
+                        velocity.as_slice(),
+                        angular.as_slice()
+                    ),
                 ));
             }
             Motion::Fixed
         }
-        other => return Err(rules.invalid(&key("motion"), &format!("be {MOTIONS}"), format!("\"{other}\""))),
+        other => {
+            return Err(rules.invalid(
+                &key("motion"),
+                &format!("be {MOTIONS}"),
+                format!("\"{other}\""),
+            ))
+        }
     };
     let position = inside(rules, &key("position"), position, diameter, grid)?;
     let mut p = Particle::new(diameter, density, position, motion);
@@ -229,7 +240,8 @@ fn packed(rules: &Rules, raw: &RawPacking, grid: &Grid) -> Result<Vec<Particle>,
         return Err(CaseError::Missing {
             file: rules.file.into(),
             key: "packing.species".into(),
-            hint: "one [[packing.species]] table per population, with diameter, density and share".into(),
+            hint: "one [[packing.species]] table per population, with diameter, density and share"
+                .into(),
         });
     }
     let mut species = Vec::with_capacity(list.len());
@@ -239,7 +251,11 @@ fn packed(rules: &Rules, raw: &RawPacking, grid: &Grid) -> Result<Vec<Particle>,
         rules.resolved(&key("diameter"), diameter, grid.spacing[0])?;
         let density = rules.positive(&key("density"), s.density, "kg/m³")?;
         let default_share = (list.len() == 1).then_some(1.0);
-        let share = rules.positive(&key("share"), s.share.or(default_share), "its share of the solid volume")?;
+        let share = rules.positive(
+            &key("share"),
+            s.share.or(default_share),
+            "its share of the solid volume",
+        )?;
         species.push(Species {
             diameter,
             density,
@@ -250,8 +266,13 @@ fn packed(rules: &Rules, raw: &RawPacking, grid: &Grid) -> Result<Vec<Particle>,
     if (total - 1.0).abs() > 1e-6 {
         return Err(rules.invalid("packing.species", "have shares that sum to 1", total));
     }
-    place_random(grid, &species, phi, grid.spacing[0], seed as u64)
-        .map_err(|e| rules.invalid("packing.volume_fraction", &format!("be reachable: {e}"), phi))
+    place_random(grid, &species, phi, grid.spacing[0], seed as u64).map_err(|e| {
+        rules.invalid(
+            "packing.volume_fraction",
+            &format!("be reachable: {e}"),
+            phi,
+        )
+    })
 }
 
 fn check_gap(

@@ -16,7 +16,9 @@
 //! in time. Central advection with this extrapolation is weakly unstable without viscosity
 //! (growth $1 + O(C^4)$ per step), so high cell-Reynolds flows want $C \lesssim 0.5$.
 
-use super::{advection, cfl_time_step, CoupledViscous, ImmersedForcing, NoForcing, Projection, Viscous};
+use super::{
+    advection, cfl_time_step, CoupledViscous, ImmersedForcing, NoForcing, Projection, Viscous,
+};
 use crate::grid::{fill_velocity_ghosts, wrap_periodic, Field, Grid};
 use crate::parallel::{for_each_row, SharedMut};
 use crate::rheology::Rheology;
@@ -83,6 +85,29 @@ impl FluidState {
 }
 
 impl FluidState {
+    /// A fluid at rest in hydrostatic balance, $p = \rho\,\mathbf a\cdot(\mathbf x - \mathbf x_c)$
+    /// along the bounded axes ($\mathbf x_c$ the domain centre). Along a periodic axis no periodic
+    /// pressure balances a body force, and $p$ is left uniform there.
+    pub fn hydrostatic(grid: &Grid, properties: &FluidProperties) -> Self {
+        let mut state = FluidState::at_rest(grid);
+        let centre: [f64; 3] =
+            std::array::from_fn(|a| grid.origin[a] + 0.5 * grid.cells[a] as f64 * grid.spacing[a]);
+        let p = &mut state.pressure;
+        for k in 0..p.dims[2] {
+            for j in 0..p.dims[1] {
+                for i in 0..p.dims[0] {
+                    let x = [grid.centre(0, i), grid.centre(1, j), grid.centre(2, k)];
+                    let value: f64 = (0..3)
+                        .filter(|&a| !grid.is_periodic(a))
+                        .map(|a| properties.acceleration[a] * (x[a] - centre[a]))
+                        .sum();
+                    p.set(i, j, k, properties.density * value);
+                }
+            }
+        }
+        state
+    }
+
     /// $\max_c \max |u_c^{n+1} - u_c^n|$ over the last step [m/s] (zero before the first).
     pub fn max_change(&self) -> f64 {
         self.velocity

@@ -54,7 +54,8 @@ mod tests {
         assert!((m.volume - 1.0).abs() < 2e-3, "ΔV = {}", m.volume);
         let shell = 4.0 / 3.0 * std::f64::consts::PI * ((rr + 0.5).powi(3) - (rr - 0.5).powi(3));
         assert!((m.volume * m.offsets.len() as f64 - shell).abs() < 1e-9 * shell);
-        let centroid: Vector3<f64> = m.offsets.iter().sum::<Vector3<f64>>() / m.offsets.len() as f64;
+        let centroid: Vector3<f64> =
+            m.offsets.iter().sum::<Vector3<f64>>() / m.offsets.len() as f64;
         assert!(centroid.norm() < 1e-3 * rr, "centroid {centroid}");
         // Nearest-neighbour spacing close to h.
         let nearest: Vec<f64> = m

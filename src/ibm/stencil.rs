@@ -132,7 +132,10 @@ mod tests {
         let point = Vector3::new(1.3, 1.7, 2.1);
         let stencil = Stencil::new(&grid, &layout, c, &point);
         let value = stencil.interpolate(&u[c]);
-        assert!((value - (1.0 + 0.1 * 1.7 + 0.2 * 2.1)).abs() < 1e-13, "{value}");
+        assert!(
+            (value - (1.0 + 0.1 * 1.7 + 0.2 * 2.1)).abs() < 1e-13,
+            "{value}"
+        );
 
         let mut f = Field::zeros(grid.cells);
         Stencil::new(&grid, &layout, c, &Vector3::new(0.1, 2.0, 3.9)).spread(&mut f, 2.5);

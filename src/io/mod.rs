@@ -9,4 +9,4 @@ mod vtk;
 pub use atomic::write_atomic;
 pub use particle_series::ParticleRow;
 pub use series::{CsvRow, SeriesRow, TimeSeries};
-pub use vtk::{write_points, write_pvd, write_rectilinear, VtkArray, PvdEntry};
+pub use vtk::{write_points, write_pvd, write_rectilinear, PvdEntry, VtkArray};

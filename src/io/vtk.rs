@@ -114,7 +114,12 @@ pub fn write_points(path: &Path, points: &[[f64; 3]], arrays: &[VtkArray]) -> st
         if array.values.len() != n * array.components {
             return Err(std::io::Error::new(
                 std::io::ErrorKind::InvalidInput,
-                format!("array {} has {} values, expected {}", array.name, array.values.len(), n * array.components),
+                format!(
+                    "array {} has {} values, expected {}",
+                    array.name,
+                    array.values.len(),
+                    n * array.components
+                ),
             ));
         }
         writeln!(

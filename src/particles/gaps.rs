@@ -30,7 +30,11 @@ pub enum Between {
     /// Particles `i < j`.
     Pair(usize, usize),
     /// Particle `i` and the boundary of `axis` on `side` (0 = min, 1 = max).
-    Boundary { particle: usize, axis: usize, side: usize },
+    Boundary {
+        particle: usize,
+        axis: usize,
+        side: usize,
+    },
 }
 
 impl std::fmt::Display for Approach {
@@ -65,7 +69,10 @@ pub fn closest_approach(grid: &Grid, particles: &[Particle]) -> Option<Approach>
         for a in (0..3).filter(|&a| !grid.is_periodic(a)) {
             let lo = grid.origin[a];
             let hi = lo + grid.cells[a] as f64 * grid.spacing[a];
-            for (side, gap) in [p.position[a] - lo, hi - p.position[a]].into_iter().enumerate() {
+            for (side, gap) in [p.position[a] - lo, hi - p.position[a]]
+                .into_iter()
+                .enumerate()
+            {
                 let between = Between::Boundary {
                     particle: i,
                     axis: a,

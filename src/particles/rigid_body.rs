@@ -8,9 +8,9 @@
 //! markers and the rate of change of the fluid momentum inside the sphere,
 //!
 //! $$\mathbf F_h = -\rho_f\sum_l \mathbf F_l\,\Delta V_l + \rho_f\frac{d}{dt}\int_{V_p}\mathbf u\,dV
-//!   - \rho_f V_p\,\mathbf g, \qquad
+//!   \;-\; \rho_f V_p\,\mathbf g, \qquad
 //!   \mathbf T_h = -\rho_f\sum_l \mathbf r_l\times\mathbf F_l\,\Delta V_l
-//!   + \rho_f\frac{d}{dt}\int_{V_p}\mathbf r\times\mathbf u\,dV.$$
+//!   \;+\; \rho_f\frac{d}{dt}\int_{V_p}\mathbf r\times\mathbf u\,dV.$$
 //!
 //! $\mathbf F_h$ is the whole traction of the fluid on the surface, buoyancy included (the
 //! solved pressure balances the gravity of the fluid; a `body_force` stands for a mean pressure

@@ -153,7 +153,13 @@ pub fn run_case(
     let fields_dir = out.join("fields");
     let snapshot = |snapshots: &mut Snapshots, sim: &Simulation| {
         snapshots
-            .write_state(&grid, &sim.state, &case.fluid.rheology, &sim.particles, &sim.loads)
+            .write_state(
+                &grid,
+                &sim.state,
+                &case.fluid.rheology,
+                &sim.particles,
+                &sim.loads,
+            )
             .map_err(io_error(&fields_dir))
     };
     snapshot(&mut snapshots, &sim)?;
@@ -321,12 +327,8 @@ impl Observer {
         let mut row = row(sim, stats, self.started, &mut self.yield_fields);
         if let Some(first) = sim.particles.first() {
             if sim.solver.properties.rheology.yield_stress() > 0.0 {
-                let extent = yielded_envelope(
-                    sim.grid(),
-                    &self.yield_fields.yielded,
-                    first,
-                    self.gravity,
-                );
+                let extent =
+                    yielded_envelope(sim.grid(), &self.yield_fields.yielded, first, self.gravity);
                 (row.envelope_along, row.envelope_across) = extent.unwrap_or((0.0, 0.0));
             }
         }

@@ -5,6 +5,7 @@
 mod cavity;
 mod channel;
 mod multigrid;
+mod settling;
 mod taylor_green;
 mod yield_stress;
 mod zick_homsy;
@@ -12,6 +13,11 @@ mod zick_homsy;
 pub use cavity::{ghia_re1000_centreline, ghia_re100_centreline, GHIA_RE1000_U, GHIA_RE100_U};
 pub use channel::{couette_profile, free_slip_half_channel, poiseuille_profile};
 pub use multigrid::{multigrid_neumann_64, multigrid_periodic_64, projection_divergence};
+pub use settling::{
+    shear_sphere_rotation, shear_spin_ratio, ten_cate, ten_cate_case, ten_cate_case_outcome,
+    ten_cate_e1_peak_velocity, ten_cate_e4_peak_velocity, Settling, TenCate, TEN_CATE_E1,
+    TEN_CATE_E4,
+};
 pub use taylor_green::{taylor_green_spatial_order, taylor_green_temporal_order};
 pub use yield_stress::{
     bingham_arrest_and_startup, bingham_contrast_1e6, bingham_couette_linear, hb_poiseuille,
@@ -172,7 +178,7 @@ pub fn registry() -> Vec<Case> {
         Case {
             name: "zick_homsy_k_phi_0027",
             quick: false,
-            summary: "Stokes drag of a simple-cubic array, φ = 0.027, 32³ (K within 2 %)",
+            summary: "Stokes drag of a simple-cubic array, φ = 0.027, 64³ (K within 2 %)",
             run: zick_homsy_k_phi_0027,
         },
         Case {
@@ -192,6 +198,24 @@ pub fn registry() -> Vec<Case> {
             quick: false,
             summary: "array drag error falls with d/h, φ = 0.125, 16³ and 32³",
             run: zick_homsy_resolution,
+        },
+        Case {
+            name: "ten_cate_e1_peak_velocity",
+            quick: false,
+            summary: "sphere settling in a box, ten Cate E1 (Re 1.5), d/h = 12 (u_max within 5 %)",
+            run: ten_cate_e1_peak_velocity,
+        },
+        Case {
+            name: "ten_cate_e4_peak_velocity",
+            quick: false,
+            summary: "sphere settling in a box, ten Cate E4 (Re 32), d/h = 12 (u_max within 5 %)",
+            run: ten_cate_e4_peak_velocity,
+        },
+        Case {
+            name: "shear_sphere_rotation",
+            quick: false,
+            summary: "free neutrally buoyant sphere in Stokes shear turns at γ̇/2 (within 2 %)",
+            run: shear_sphere_rotation,
         },
     ]
 }

@@ -12,7 +12,7 @@
 //! Published: $K = 2.008, 4.292, 15.4$ at $\phi = 0.027, 0.125, 0.343$. Periodic axes take
 //! power-of-two cell counts, so the sphere spans $d/h = N(6\phi/\pi)^{1/3}$ cells. Units: $L = 1$ m,
 //! $\rho = 1$, $\mu = 1$, $f = 10^{-2}$ m/s² ($Re = U_s d/\nu \approx 10^{-3}$), steps of
-//! $\Delta t = 2h^2/\nu$ from rest until $U_s$ changes by less than $10^{-7}$ relatively per step.
+//! $\Delta t = 2h^2/\nu$ from rest until $U_s$ changes by less than $10^{-5}$ relatively over 100 steps.
 
 use super::Outcome;
 use crate::config::Case;
@@ -87,18 +87,24 @@ motion = "fixed"
         let (inside, _) = inner_momentum(grid, &sim.state.velocity, &p.position, p.radius());
         (total * grid.cell_volume() - inside.x) / length.powi(3)
     };
-    let mut previous = 0.0;
+    // The approach to the steady state is algebraic, not geometric (a slow tail of the marker
+    // forces), so convergence is judged over a window: U_s changed by less than 1e-5
+    // relatively over the last WINDOW steps.
+    const WINDOW: usize = 100;
+    let mut history: Vec<f64> = Vec::new();
     let mut steps = 0;
-    for step in 1..=40_000u64 {
+    while steps < 40_000 {
         sim.step(dt);
-        steps = step;
-        let u = superficial(&sim);
-        if step > 20 && (u - previous).abs() < 1e-7 * u.abs() {
-            previous = u;
+        steps += 1;
+        history.push(superficial(&sim));
+        let n = history.len();
+        if n > WINDOW
+            && (history[n - 1] - history[n - 1 - WINDOW]).abs() < 1e-5 * history[n - 1].abs()
+        {
             break;
         }
-        previous = u;
     }
+    let previous = *history.last().expect("at least one step");
     let k = force * length.powi(3) / (6.0 * std::f64::consts::PI * 0.5 * d * previous);
     ArrayDrag {
         k,
@@ -108,7 +114,13 @@ motion = "fixed"
 }
 
 /// The `settle verify` case for one published fraction on `cells`³ cells, within `tolerance`.
-pub fn zick_homsy_case(name: &str, phi: f64, reference: f64, cells: usize, tolerance: f64) -> Outcome {
+pub fn zick_homsy_case(
+    name: &str,
+    phi: f64,
+    reference: f64,
+    cells: usize,
+    tolerance: f64,
+) -> Outcome {
     let clock = Instant::now();
     let drag = array_drag(phi, cells);
     let error = (drag.k - reference) / reference;
@@ -131,9 +143,9 @@ pub fn zick_homsy_case(name: &str, phi: f64, reference: f64, cells: usize, toler
     }
 }
 
-/// `zick_homsy_k_phi_0027`: φ = 0.027 on 32³ cells (d/h = 11.9), within 2 %.
+/// `zick_homsy_k_phi_0027`: φ = 0.027 on 64³ cells (d/h = 23.8; 32³ gives only 11.9), within 2 %.
 pub fn zick_homsy_k_phi_0027() -> Outcome {
-    zick_homsy_case("zick_homsy_k_phi_0027", 0.027, 2.008, 32, 0.02)
+    zick_homsy_case("zick_homsy_k_phi_0027", 0.027, 2.008, 64, 0.02)
 }
 
 /// `zick_homsy_k_phi_0125`: φ = 0.125 on 32³ cells (d/h = 19.9), within 2 %.
@@ -153,7 +165,8 @@ pub fn zick_homsy_resolution() -> Outcome {
     let reference = 4.292;
     let runs: Vec<ArrayDrag> = [16, 32].iter().map(|&n| array_drag(0.125, n)).collect();
     let errors: Vec<f64> = runs.iter().map(|r| (r.k - reference) / reference).collect();
-    let order = (errors[0].abs() / errors[1].abs()).ln() / (runs[1].resolution / runs[0].resolution).ln();
+    let order =
+        (errors[0].abs() / errors[1].abs()).ln() / (runs[1].resolution / runs[0].resolution).ln();
     Outcome {
         name: "zick_homsy_resolution".into(),
         quantity: "observed order of the K error, φ = 0.125".into(),
@@ -166,7 +179,14 @@ pub fn zick_homsy_resolution() -> Outcome {
         detail: runs
             .iter()
             .zip(&errors)
-            .map(|(r, e)| format!("d/h = {:.1}: K = {:.4} ({:+.2} %)", r.resolution, r.k, 100.0 * e))
+            .map(|(r, e)| {
+                format!(
+                    "d/h = {:.1}: K = {:.4} ({:+.2} %)",
+                    r.resolution,
+                    r.k,
+                    100.0 * e
+                )
+            })
             .collect::<Vec<_>>()
             .join("; "),
         seconds: clock.elapsed().as_secs_f64(),

@@ -39,3 +39,36 @@ cfl = 0.5
 series_every = 5
 fields_interval = 0.05
 "#;
+
+/// A small settling case: a sphere of 8 cells across in a closed 24 × 24 × 32 box, a few steps.
+pub const SMALL_SETTLING: &str = r#"
+[domain]
+size = [0.024, 0.024, 0.032]
+cells = [24, 24, 32]
+
+[boundary]
+x_min = "wall"
+x_max = "wall"
+y_min = "wall"
+y_max = "wall"
+z_min = "wall"
+z_max = "wall"
+
+[fluid]
+density = 1000.0
+viscosity = 0.05
+gravity = [0.0, 0.0, -9.81]
+
+[time]
+steps = 6
+cfl = 0.5
+
+[output]
+series_every = 2
+fields_interval = 0.01
+
+[[particles]]
+diameter = 0.008
+density = 1500.0
+position = [0.012, 0.012, 0.02]
+"#;

@@ -1,0 +1,44 @@
+//! Resolved spheres against published and exact results at coarse resolution (issue 4); the
+//! finer `settle verify` cases and their measured values are in docs/VALIDATION.md.
+
+use settle::verify::{array_drag, shear_spin_ratio, ten_cate, TEN_CATE_E1};
+
+/// Zick & Homsy 1982 (J. Fluid Mech. 115, 13), K = 4.292 at φ = 0.125. At d/h = 9.9 the
+/// retracted markers leave K 7.4 % high (1.3 % at d/h = 19.9, see `zick_homsy_resolution`):
+/// a wider band, but one a missing retraction (which adds ≈ 0.3 h to the radius, ≈ +15 % in K
+/// here) or a wrong force balance would fail.
+#[test]
+fn zick_homsy_k_phi_0125_coarse() {
+    let drag = array_drag(0.125, 16);
+    let error = drag.k / 4.292 - 1.0;
+    assert!(
+        error.abs() < 0.10,
+        "K = {} ({:+.2} %)",
+        drag.k,
+        100.0 * error
+    );
+}
+
+/// Torque balance: a free, neutrally buoyant sphere in Stokes shear turns at −γ̇/2 (density
+/// ratio 1, the hardest case for the explicit coupling), within 2 % at d/h = 8.
+#[test]
+fn shear_sphere_rotation_at_half_the_shear_rate() {
+    let ratio = shear_spin_ratio(8, 1.0);
+    assert!((ratio - 1.0).abs() < 0.02, "ω/(−γ̇/2) = {ratio}");
+}
+
+/// ten Cate et al. 2002 (Phys. Fluids 14, 4012), E1: measured u_max = 0.035986 m/s. At
+/// d/h = 12 the peak is 3.6 % low; within 5 %, and it is reached and then falls before the
+/// bottom (the deceleration of the last diameters).
+#[test]
+fn ten_cate_e1_peak_velocity_coarse() {
+    let run = ten_cate(&TEN_CATE_E1, 1, 6.0);
+    let peak = run.peak();
+    assert!(
+        (peak / TEN_CATE_E1.u_max - 1.0).abs() < 0.05,
+        "u_max = {peak} m/s against {}",
+        TEN_CATE_E1.u_max
+    );
+    let last = run.history.last().unwrap();
+    assert!(last.2 < 0.002 && last.1 < 0.6 * peak, "end {last:?}");
+}

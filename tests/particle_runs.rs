@@ -1,0 +1,155 @@
+//! Runs with resolved spheres (issue 4): the per-particle series, the resolved case with its
+//! spheres, the clean stop before a contact, and a sphere settling in a Bingham fluid with its
+//! yielded envelope in the time series.
+
+mod common;
+use common::{settle, SMALL_SETTLING};
+use settle::config::Case;
+
+fn read_csv(path: &std::path::Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let mut reader = csv::Reader::from_path(path).unwrap();
+    let header = reader.headers().unwrap().iter().map(String::from).collect();
+    let rows = reader
+        .records()
+        .map(|r| r.unwrap().iter().map(|v| v.parse().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
+#[test]
+fn a_settling_run_writes_the_particle_series_and_its_spheres_in_the_resolved_case() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("settling.toml"), SMALL_SETTLING).unwrap();
+    let out = settle(&["run", "settling.toml", "--out", "run"], dir.path());
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let (header, rows) = read_csv(&dir.path().join("run/particles.csv"));
+    assert_eq!(
+        header,
+        [
+            "step", "time", "particle", "x", "y", "z", "u", "v", "w", "omega_x", "omega_y",
+            "omega_z", "fx", "fy", "fz", "tx", "ty", "tz"
+        ]
+    );
+    assert_eq!(rows.len(), 3, "one row per sphere every 2 of 6 steps");
+    let last = rows.last().unwrap();
+    // Heavier than the fluid: it falls, and the fluid pushes back (buoyancy and drag) with
+    // less than its weight while it accelerates.
+    let weight = 1500.0 * std::f64::consts::PI * 0.008f64.powi(3) / 6.0 * 9.81;
+    assert!(
+        last[8] < 0.0 && last[5] < 0.02,
+        "w = {}, z = {}",
+        last[8],
+        last[5]
+    );
+    assert!(
+        last[14] > 0.0 && last[14] < weight,
+        "fz = {} N, weight {weight} N",
+        last[14]
+    );
+    let resolved = Case::load(&dir.path().join("run/case.toml")).unwrap();
+    let original = Case::from_toml(SMALL_SETTLING, "settling.toml").unwrap();
+    assert_eq!(resolved, original);
+}
+
+#[test]
+fn a_packing_is_written_back_as_its_explicit_spheres() {
+    let text = SMALL_SETTLING.replace(
+        "[[particles]]\ndiameter = 0.008\ndensity = 1500.0\nposition = [0.012, 0.012, 0.02]\n",
+        "[packing]\nseed = 3\nvolume_fraction = 0.08\n[[packing.species]]\ndiameter = 0.008\ndensity = 1500.0\n",
+    );
+    let case = Case::from_toml(&text, "packed.toml").unwrap();
+    assert!(
+        case.particles.len() >= 5,
+        "{} spheres",
+        case.particles.len()
+    );
+    let again = Case::from_toml(&case.to_toml(), "resolved.toml").unwrap();
+    assert_eq!(again, case);
+}
+
+#[test]
+fn a_sphere_about_to_touch_the_bottom_stops_the_run_with_status_1() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = SMALL_SETTLING
+        .replace(
+            "position = [0.012, 0.012, 0.02]",
+            "position = [0.012, 0.012, 0.00502]",
+        )
+        .replace("density = 1500.0", "density = 8000.0")
+        .replace("steps = 6", "steps = 400");
+    std::fs::write(dir.path().join("falling.toml"), text).unwrap();
+    let out = settle(&["run", "falling.toml", "--out", "run"], dir.path());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("from the z_min boundary, closer than one cell"),
+        "{stderr}"
+    );
+    let (_, rows) = read_csv(&dir.path().join("run/particles.csv"));
+    let last = rows.last().unwrap();
+    assert!(
+        last[5] - 0.004 < 0.001,
+        "gap at the stop {}",
+        last[5] - 0.004
+    );
+    let index = std::fs::read_to_string(dir.path().join("run/fields.pvd")).unwrap();
+    assert!(index.matches("part=\"1\"").count() >= 2, "{index}");
+}
+
+#[test]
+fn a_sphere_settling_in_a_bingham_fluid_runs_stably_with_its_yielded_envelope() {
+    let dir = tempfile::tempdir().unwrap();
+    // Y = τ_y/(Δρ g d) = 0.5/(500 · 9.81 · 0.008) ≈ 0.013, below the critical 0.048: it moves.
+    // The plateau viscosity μ_p + τ_y m = 50 Pa s bounds the step at τ_p ≈ 1e-4 s.
+    let text = SMALL_SETTLING
+        .replace(
+            "viscosity = 0.05",
+            "\n[fluid.rheology]\nmodel = \"bingham\"\nyield_stress = 0.5\nplastic_viscosity = 0.05\nregularisation = \"papanastasiou\"\nexponent = 100.0",
+        )
+        .replace("steps = 6", "steps = 10");
+    let text = text.replace(
+        "[fluid]\ndensity = 1000.0\n\n[fluid.rheology]",
+        "[fluid]\ndensity = 1000.0\ngravity = [0.0, 0.0, -9.81]\n\n[fluid.rheology]",
+    );
+    let text = text.replacen("gravity = [0.0, 0.0, -9.81]\n\n[time]", "\n[time]", 1);
+    std::fs::write(dir.path().join("bingham.toml"), &text).unwrap();
+    let out = settle(&["run", "bingham.toml", "--out", "run"], dir.path());
+    assert!(
+        out.status.success(),
+        "{}\n{text}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let (header, rows) = read_csv(&dir.path().join("run/timeseries.csv"));
+    let column = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let last = rows.last().unwrap();
+    let (along, across) = (
+        last[column("envelope_along")],
+        last[column("envelope_across")],
+    );
+    let radius = 0.004;
+    assert!(
+        along > radius && along < 0.016,
+        "envelope along gravity {along} m"
+    );
+    assert!(
+        across > radius && across < 0.012,
+        "envelope across {across} m"
+    );
+    assert!(last[column("yielded_volume")] > 0.0);
+    let (_, particles) = read_csv(&dir.path().join("run/particles.csv"));
+    assert!(particles.iter().all(|r| r.iter().all(|v| v.is_finite())));
+    assert!(particles.last().unwrap()[8] < 0.0, "the sphere moves down");
+}
+
+#[test]
+fn the_bundled_ten_cate_example_is_a_valid_case() {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("sweeps/examples/ten_cate_e1.toml");
+    let case = Case::load(&path).unwrap();
+    assert_eq!(case.particles.len(), 1);
+    assert!((case.particles[0].diameter / case.grid.spacing[0] - 12.0).abs() < 1e-9);
+}

@@ -211,15 +211,12 @@ fn meaningless_rheology_exits_2_naming_the_key() {
             &format!("\n[fluid.rheology]\n{table}"),
             1,
         );
-        let name = format!("rheology_{i:02}.toml");
-        std::fs::write(dir.path().join(&name), text).unwrap();
-        let out = settle(&["run", &name, "--out", &format!("out_{i:02}")], dir.path());
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{what}: {stderr}");
-        assert_eq!(stderr.lines().count(), 1, "{what}: {stderr}");
-        assert!(
-            stderr.contains(expected),
-            "{what}: expected `{expected}` in: {stderr}"
+        rejected_with(
+            dir.path(),
+            &format!("rheology_{i:02}"),
+            &text,
+            what,
+            expected,
         );
     }
 }
@@ -338,15 +335,12 @@ fn invalid_particles_exit_2_naming_the_key_and_the_rule() {
         .expect("the small settling case lists its particle");
     for (i, (what, block, expected)) in PARTICLE_CASES.iter().enumerate() {
         let text = format!("{}{block}\n", &SMALL_SETTLING[..valid]);
-        let name = format!("particles_{i:02}.toml");
-        std::fs::write(dir.path().join(&name), text).unwrap();
-        let out = settle(&["run", &name, "--out", &format!("out_{i:02}")], dir.path());
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{what}: {stderr}");
-        assert_eq!(stderr.lines().count(), 1, "{what}: {stderr}");
-        assert!(
-            stderr.contains(expected),
-            "{what}: expected `{expected}` in: {stderr}"
+        rejected_with(
+            dir.path(),
+            &format!("particles_{i:02}"),
+            &text,
+            what,
+            expected,
         );
     }
 }
@@ -365,5 +359,20 @@ fn particles_on_non_cubic_cells_exit_2() {
     assert!(
         stderr.contains("domain.size must give cubic cells"),
         "{stderr}"
+    );
+}
+
+/// Runs the case `text` as `NAME.toml` in `dir` and asserts exit status 2 with one line of
+/// stderr containing `expected`.
+fn rejected_with(dir: &std::path::Path, name: &str, text: &str, what: &str, expected: &str) {
+    let file = format!("{name}.toml");
+    std::fs::write(dir.join(&file), text).unwrap();
+    let out = settle(&["run", &file, "--out", &format!("out_{name}")], dir);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{what}: {stderr}");
+    assert_eq!(stderr.lines().count(), 1, "{what}: {stderr}");
+    assert!(
+        stderr.contains(expected),
+        "{what}: expected `{expected}` in: {stderr}"
     );
 }

@@ -193,13 +193,12 @@ position = [2.0, 2.0, 2.0]
     let mut sim = Simulation::new(&case);
     // Start from the linear shear profile.
     let grid = sim.grid().clone();
-    for field in [&mut sim.state.velocity[0]] {
-        for k in 0..field.dims[2] {
-            for j in 0..field.dims[1] {
-                let y = grid.centre(1, j) - 2.0;
-                for i in 0..field.dims[0] {
-                    field.set(i, j, k, shear * y);
-                }
+    let u = &mut sim.state.velocity[0];
+    for k in 0..u.dims[2] {
+        for j in 0..u.dims[1] {
+            let y = grid.centre(1, j) - 2.0;
+            for i in 0..u.dims[0] {
+                u.set(i, j, k, shear * y);
             }
         }
     }

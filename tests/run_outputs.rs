@@ -44,7 +44,7 @@ fn a_run_writes_the_resolved_case_the_series_and_snapshots() {
     let header = lines.next().unwrap();
     assert_eq!(
         header,
-        "step,time,dt,kinetic_energy,max_divergence,max_divergence_dt,cfl,pressure_cycles,pressure_residual,pressure_converged,viscous_iterations,viscous_residual,viscous_converged,yielded_volume,min_viscosity,max_viscosity,wall_time"
+        "step,time,dt,kinetic_energy,max_divergence,max_divergence_dt,cfl,pressure_cycles,pressure_residual,pressure_converged,viscous_iterations,viscous_residual,viscous_converged,yielded_volume,min_viscosity,max_viscosity,envelope_along,envelope_across,wall_time"
     );
     let rows: Vec<Vec<f64>> = lines
         .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())

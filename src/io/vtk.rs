@@ -38,23 +38,7 @@ pub fn write_rectilinear(
     writeln!(xml, r#"    <Piece Extent="{extent}">"#).unwrap();
     writeln!(xml, r#"      <CellData>"#).unwrap();
     for array in arrays {
-        if array.values.len() != cells * array.components {
-            return Err(std::io::Error::new(
-                std::io::ErrorKind::InvalidInput,
-                format!(
-                    "array {} has {} values, expected {}",
-                    array.name,
-                    array.values.len(),
-                    cells * array.components
-                ),
-            ));
-        }
-        writeln!(
-            xml,
-            r#"        <DataArray type="Float64" Name="{}" NumberOfComponents="{}" format="appended" offset="{offset}"/>"#,
-            array.name, array.components
-        )
-        .unwrap();
+        declare_array(&mut xml, array, cells, offset)?;
         offset += 8 + 8 * array.values.len();
         blocks.push(array.values);
     }
@@ -86,6 +70,34 @@ pub fn write_rectilinear(
     write_atomic(path, &bytes)
 }
 
+/// Writes the `<DataArray>` declaration of `array` (appended at `offset`), after checking it holds
+/// `components` values for each of `items` cells or points.
+fn declare_array(
+    xml: &mut String,
+    array: &VtkArray,
+    items: usize,
+    offset: usize,
+) -> std::io::Result<()> {
+    if array.values.len() != items * array.components {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            format!(
+                "array {} has {} values, expected {}",
+                array.name,
+                array.values.len(),
+                items * array.components
+            ),
+        ));
+    }
+    writeln!(
+        xml,
+        r#"        <DataArray type="Float64" Name="{}" NumberOfComponents="{}" format="appended" offset="{offset}"/>"#,
+        array.name, array.components
+    )
+    .unwrap();
+    Ok(())
+}
+
 /// Writes a `.vtp` file of `points` (one vertex each) with per-point `arrays`.
 pub fn write_points(path: &Path, points: &[[f64; 3]], arrays: &[VtkArray]) -> std::io::Result<()> {
     let n = points.len();
@@ -111,23 +123,7 @@ pub fn write_points(path: &Path, points: &[[f64; 3]], arrays: &[VtkArray]) -> st
     .unwrap();
     writeln!(xml, "      <PointData>").unwrap();
     for array in arrays {
-        if array.values.len() != n * array.components {
-            return Err(std::io::Error::new(
-                std::io::ErrorKind::InvalidInput,
-                format!(
-                    "array {} has {} values, expected {}",
-                    array.name,
-                    array.values.len(),
-                    n * array.components
-                ),
-            ));
-        }
-        writeln!(
-            xml,
-            r#"        <DataArray type="Float64" Name="{}" NumberOfComponents="{}" format="appended" offset="{offset}"/>"#,
-            array.name, array.components
-        )
-        .unwrap();
+        declare_array(&mut xml, array, n, offset)?;
         block(floats(array.values), &mut offset);
     }
     writeln!(xml, "      </PointData>").unwrap();

@@ -6,7 +6,8 @@
 //! momenta → rigid-body update to Xⁿ⁺¹, Uⁿ⁺¹, Ωⁿ⁺¹ (positions wrapped into periodic axes)
 //! ```
 //!
-//! A case without particles is the fluid step alone.
+//! A case without particles is the fluid step alone. A `[stream]` starts the fluid at the free
+//! stream and relaxes it in its fringe before the spheres force it.
 //!
 //! The time step: the fluid's CFL step, the spheres' own CFL bound $C h / \sum_d |U_d|$, and,
 //! for free spheres, their Stokes relaxation time in the most viscous state of the fluid,
@@ -17,7 +18,7 @@
 //! limits yield-stress settling runs until the coupling is made implicit.
 
 use crate::config::Case;
-use crate::fluid::{FluidSolver, FluidState, StepStats};
+use crate::fluid::{Both, FluidSolver, FluidState, StepStats, UniformStream};
 use crate::grid::Grid;
 use crate::ibm::ImmersedSpheres;
 use crate::particles::{advance, HydrodynamicLoad, Motion, Particle};
@@ -34,6 +35,8 @@ pub struct Simulation {
     /// The load of the last step on each sphere (zero before the first).
     pub loads: Vec<HydrodynamicLoad>,
     ibm: Option<ImmersedSpheres>,
+    /// The free stream and its fringe, if the case has one.
+    stream: Option<UniformStream>,
     gravity: Vector3<f64>,
 }
 
@@ -41,7 +44,7 @@ pub struct Simulation {
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct CoupledStats {
     pub fluid: StepStats,
-    /// Wall time of the load and rigid-body update [s].
+    /// Wall time of moving the markers with the spheres, the loads and the rigid-body update [s].
     pub particle_seconds: f64,
 }
 
@@ -49,7 +52,11 @@ impl Simulation {
     /// The case's fluid at rest (in hydrostatic balance) with its spheres.
     pub fn new(case: &Case) -> Self {
         let solver = FluidSolver::new(case.grid.clone(), case.fluid, case.solver);
-        let state = FluidState::hydrostatic(&case.grid, &case.fluid);
+        let mut state = FluidState::hydrostatic(&case.grid, &case.fluid);
+        if let Some(stream) = &case.stream {
+            stream.fill(&mut state.velocity);
+            stream.fill(&mut state.previous_velocity);
+        }
         let particles = case.particles.clone();
         let ibm = (!particles.is_empty()).then(|| {
             ImmersedSpheres::new(
@@ -66,6 +73,7 @@ impl Simulation {
             state,
             particles,
             ibm,
+            stream: case.stream,
             gravity: Vector3::from(case.gravity),
         }
     }
@@ -108,14 +116,24 @@ impl Simulation {
     /// Advances fluid and spheres by `dt`.
     pub fn step(&mut self, dt: f64) -> CoupledStats {
         let Some(ibm) = self.ibm.as_mut() else {
-            let fluid = self.solver.step(&mut self.state, dt);
+            let fluid = match self.stream.as_mut() {
+                Some(stream) => self.solver.step_forced(&mut self.state, dt, stream),
+                None => self.solver.step(&mut self.state, dt),
+            };
             return CoupledStats {
                 fluid,
                 particle_seconds: 0.0,
             };
         };
+        let clock = Instant::now();
         ibm.follow(&self.particles);
-        let fluid = self.solver.step_forced(&mut self.state, dt, ibm);
+        let following = clock.elapsed().as_secs_f64();
+        let fluid = match self.stream.as_mut() {
+            Some(stream) => self
+                .solver
+                .step_forced(&mut self.state, dt, &mut Both(stream, ibm)),
+            None => self.solver.step_forced(&mut self.state, dt, ibm),
+        };
         let clock = Instant::now();
         self.loads = ibm.loads(dt, self.gravity);
         let grid = &self.solver.grid;
@@ -129,7 +147,7 @@ impl Simulation {
         }
         CoupledStats {
             fluid,
-            particle_seconds: clock.elapsed().as_secs_f64(),
+            particle_seconds: following + clock.elapsed().as_secs_f64(),
         }
     }
 }

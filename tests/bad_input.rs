@@ -2,7 +2,7 @@
 //! never a panic (issue 2, "Bad input").
 
 mod common;
-use common::{settle, SMALL_CAVITY, SMALL_SETTLING};
+use common::{settle, SMALL_CAVITY, SMALL_SETTLING, SMALL_STREAM};
 
 /// (what is wrong, the TOML edit as (from, to) on the small cavity, text the message must name)
 const CASES: &[(&str, (&str, &str), &str)] = &[
@@ -360,6 +360,60 @@ fn particles_on_non_cubic_cells_exit_2() {
         stderr.contains("domain.size must give cubic cells"),
         "{stderr}"
     );
+}
+
+/// (what is wrong, the `[stream]` line replaced, its replacement, text the message must name)
+const STREAM_CASES: &[(&str, &str, &str, &str)] = &[
+    (
+        "a stream with two components",
+        "velocity = [0.1, 0.0, 0.0]",
+        "velocity = [0.1, 0.05, 0.0]",
+        "stream.velocity must have exactly one non-zero component",
+    ),
+    (
+        "a stream against a wall",
+        "velocity = [0.1, 0.0, 0.0]",
+        "velocity = [0.0, 0.0, 0.1]",
+        "stream.velocity must point along a periodic axis (boundary z_min and z_max periodic)",
+    ),
+    (
+        "a fringe beyond the domain",
+        "fringe = [0.02, 0.032]",
+        "fringe = [0.02, 0.04]",
+        "stream.fringe must lie within [0, 0.032] along x",
+    ),
+    (
+        "a fringe shorter than four cells",
+        "fringe = [0.02, 0.032]",
+        "fringe = [0.029, 0.032]",
+        "end − start ≥ 4e-3 m (4 cells)",
+    ),
+    (
+        "a sphere in the fringe",
+        "fringe = [0.02, 0.032]",
+        "fringe = [0.01, 0.032]",
+        "particles[0].position must keep the sphere out of the stream's fringe",
+    ),
+    (
+        "a negative fringe rate",
+        "fringe = [0.02, 0.032]",
+        "fringe = [0.02, 0.032]\nrate = -1.0",
+        "stream.rate must be > 0",
+    ),
+    ("no fringe", "fringe = [0.02, 0.032]", "", "stream.fringe"),
+];
+
+#[test]
+fn invalid_streams_exit_2_naming_the_key_and_the_rule() {
+    let dir = tempfile::tempdir().unwrap();
+    for (i, (what, line, replacement, expected)) in STREAM_CASES.iter().enumerate() {
+        assert!(
+            SMALL_STREAM.contains(line),
+            "{what}: `{line}` not in the case"
+        );
+        let text = SMALL_STREAM.replace(line, replacement);
+        rejected_with(dir.path(), &format!("stream_{i:02}"), &text, what, expected);
+    }
 }
 
 /// Runs the case `text` as `NAME.toml` in `dir` and asserts exit status 2 with one line of

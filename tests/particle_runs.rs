@@ -1,10 +1,11 @@
 //! Runs with resolved spheres (issue 4): the per-particle series, the resolved case with its
 //! spheres, the clean stop before a contact, and a sphere settling in a Bingham fluid with its
-//! yielded envelope in the time series.
+//! yielded envelope in the time series, and a sphere held in a uniform stream.
 
 mod common;
-use common::{settle, SMALL_SETTLING};
+use common::{settle, SMALL_SETTLING, SMALL_STREAM};
 use settle::config::Case;
+use settle::simulation::Simulation;
 
 fn read_csv(path: &std::path::Path) -> (Vec<String>, Vec<Vec<f64>>) {
     let mut reader = csv::Reader::from_path(path).unwrap();
@@ -152,4 +153,53 @@ fn the_bundled_ten_cate_example_is_a_valid_case() {
     let case = Case::load(&path).unwrap();
     assert_eq!(case.particles.len(), 1);
     assert!((case.particles[0].diameter / case.grid.spacing[0] - 12.0).abs() < 1e-9);
+}
+
+#[test]
+fn a_sphere_held_in_a_stream_feels_more_than_the_stokes_drag_along_it() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("stream.toml"), SMALL_STREAM).unwrap();
+    let out = settle(&["run", "stream.toml", "--out", "run"], dir.path());
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let (_, rows) = read_csv(&dir.path().join("run/particles.csv"));
+    let last = rows.last().unwrap();
+    assert_eq!(&last[3..9], &[0.008, 0.008, 0.008, 0.0, 0.0, 0.0], "held");
+    // Confinement (walls 2 d apart) and inertia (Re = 8) only add to 3πμdU.
+    let stokes = 3.0 * std::f64::consts::PI * 0.1 * 0.008 * 0.1;
+    let (fx, fy, fz) = (last[12], last[13], last[14]);
+    assert!(fx > stokes, "fx = {fx} N, Stokes {stokes} N");
+    // The Fibonacci markers are not mirror-symmetric: a lateral force of their discretisation.
+    assert!(
+        fy.abs() < 1e-2 * fx && fz.abs() < 1e-2 * fx,
+        "fx = {fx}, fy = {fy}, fz = {fz} N"
+    );
+    let resolved = Case::load(&dir.path().join("run/case.toml")).unwrap();
+    assert_eq!(
+        resolved,
+        Case::from_toml(SMALL_STREAM, "stream.toml").unwrap()
+    );
+}
+
+#[test]
+fn a_uniform_stream_without_a_body_stays_uniform_through_its_fringe() {
+    let end = SMALL_STREAM.find("[[particles]]").unwrap();
+    let text = SMALL_STREAM[..end]
+        .replace("z_min = \"wall\"", "z_min = \"periodic\"")
+        .replace("z_max = \"wall\"", "z_max = \"periodic\"");
+    let mut sim = Simulation::new(&Case::from_toml(&text, "stream.toml").unwrap());
+    for _ in 0..10 {
+        sim.step(0.005);
+    }
+    let deviation = |c: usize, target: f64| {
+        sim.state.velocity[c]
+            .data
+            .iter()
+            .fold(0.0f64, |m, u| m.max((u - target).abs()))
+    };
+    assert!(deviation(0, 0.1) < 1e-14, "u: {}", deviation(0, 0.1));
+    assert!(deviation(1, 0.0) < 1e-14 && deviation(2, 0.0) < 1e-14);
 }

@@ -1,7 +1,7 @@
 //! `settle bench`: performance figures (never asserted in tests).
 
 use super::{with_threads, Failure};
-use crate::bench::{bench_fluid, bench_yield_stress, FluidBench};
+use crate::bench::{bench_fluid, bench_ibm, bench_yield_stress, FluidBench, IbmBench};
 use clap::{Args, Subcommand};
 
 #[derive(Debug, Subcommand)]
@@ -17,6 +17,28 @@ pub enum BenchCommand {
         after_help = "Examples:\n  settle bench yield-stress --n 64\n  settle bench yield-stress --n 32 --contrast 1e4 --threads 1 --json"
     )]
     YieldStress(YieldStressArgs),
+    /// Time the coupled step of settling resolved spheres (16 cells per diameter), split into
+    /// fluid, immersed boundary and particles.
+    #[command(
+        after_help = "Examples:\n  settle bench ibm\n  settle bench ibm --particles 64 --steps 3 --threads 2 --json\n\nWithout --threads it runs with 1 thread and with all cores."
+    )]
+    Ibm(IbmArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct IbmArgs {
+    /// Sphere counts to time (cubes: the box side is 2 d N^(1/3)).
+    #[arg(long, num_args = 1.., default_values_t = [1, 64, 512])]
+    pub particles: Vec<usize>,
+    /// Timed steps (after 3 untimed warm-up steps).
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..))]
+    pub steps: u32,
+    /// Worker threads [default: 1 and all cores].
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
+    pub threads: Option<u16>,
+    /// Print the results as JSON.
+    #[arg(long)]
+    pub json: bool,
 }
 
 #[derive(Debug, Args)]
@@ -61,15 +83,10 @@ pub fn run(command: BenchCommand) -> Result<(), Failure> {
     let args = match command {
         BenchCommand::Fluid(args) => args,
         BenchCommand::YieldStress(args) => return run_yield_stress(args),
+        BenchCommand::Ibm(args) => return run_ibm(args),
     };
-    let all = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let mut thread_counts = match args.threads {
-        Some(t) => vec![usize::from(t)],
-        None => vec![1, all],
-    };
-    thread_counts.dedup();
     let mut results: Vec<FluidBench> = Vec::new();
-    for threads in thread_counts {
+    for threads in thread_counts(args.threads) {
         let result = with_threads(Some(threads), || {
             bench_fluid(args.n, args.steps as usize, 5, args.divergence_tolerance)
         })?
@@ -148,7 +165,54 @@ fn run_yield_stress(args: YieldStressArgs) -> Result<(), Failure> {
     Ok(())
 }
 
-fn print_json(results: &[FluidBench]) {
+/// The given thread count, or 1 and all cores.
+fn thread_counts(given: Option<u16>) -> Vec<usize> {
+    let all = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let mut counts = match given {
+        Some(t) => vec![usize::from(t)],
+        None => vec![1, all],
+    };
+    counts.dedup();
+    counts
+}
+
+fn run_ibm(args: IbmArgs) -> Result<(), Failure> {
+    let mut results: Vec<IbmBench> = Vec::new();
+    for &particles in &args.particles {
+        for threads in thread_counts(args.threads) {
+            let result = with_threads(Some(threads), || {
+                bench_ibm(particles, args.steps as usize, 3)
+            })?
+            .map_err(Failure::bad_input)?;
+            if !args.json {
+                println!(
+                    "ibm {n} sphere(s), {m} markers, {c0}×{c1}×{c2} cells, {t} thread(s): {s:.3} s/step, {ns:.1} ns/cell/step, {pc:.1} pressure and {vc:.1} viscous V-cycles/step; fluid {p0:.1} %, IBM {p1:.1} % ({nm:.0} ns/marker/step), particles {p2:.2} %",
+                    n = result.particles,
+                    m = result.markers,
+                    c0 = result.cells[0],
+                    c1 = result.cells[1],
+                    c2 = result.cells[2],
+                    t = result.threads,
+                    s = result.seconds_per_step,
+                    ns = result.ns_per_cell_step,
+                    p0 = 100.0 * result.shares[0],
+                    p1 = 100.0 * result.shares[1],
+                    p2 = 100.0 * result.shares[2],
+                    nm = result.ns_per_marker_step,
+                    pc = result.pressure_cycles_per_step,
+                    vc = result.viscous_cycles_per_step,
+                );
+            }
+            results.push(result);
+        }
+    }
+    if args.json {
+        print_json(&results);
+    }
+    Ok(())
+}
+
+fn print_json<T: serde::Serialize>(results: &[T]) {
     println!(
         "{}",
         serde_json::to_string_pretty(results).expect("results serialise")

@@ -1,13 +1,15 @@
 //! `settle verify`: named validation cases, measured against published values.
 
 use super::{with_threads, Failure};
+use crate::io::write_atomic;
 use crate::verify::{registry, Outcome};
 use clap::Args;
+use std::path::{Path, PathBuf};
 
 /// Run validation cases and compare with published values.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Examples:\n  settle verify --list\n  settle verify --quick\n  settle verify ghia_re100_centreline --json\n\nExit status 1 if any case fails."
+    after_help = "Examples:\n  settle verify --list\n  settle verify --quick\n  settle verify ghia_re100_centreline --json\n  settle verify ten_cate_e1_peak_velocity --curves docs/data\n\nExit status 1 if any case fails."
 )]
 pub struct VerifyArgs {
     /// Cases to run [default: all, or the quick ones with --quick].
@@ -21,6 +23,9 @@ pub struct VerifyArgs {
     /// Print the results as JSON.
     #[arg(long)]
     pub json: bool,
+    /// Write the measured curves (settling histories) to DIR/<case>.csv.
+    #[arg(long, value_name = "DIR")]
+    pub curves: Option<PathBuf>,
     /// Worker threads [default: all cores].
     #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
     pub threads: Option<u16>,
@@ -69,10 +74,13 @@ pub fn run(args: VerifyArgs) -> Result<(), Failure> {
                 if !json {
                     print_outcome(&outcome);
                 }
-                outcome
+                if let Some(folder) = &args.curves {
+                    write_curve(folder, &outcome)?;
+                }
+                Ok(outcome)
             })
-            .collect()
-    })?;
+            .collect::<Result<_, Failure>>()
+    })??;
     let failed: Vec<&str> = outcomes
         .iter()
         .filter(|o| !o.passed)
@@ -98,6 +106,16 @@ pub fn run(args: VerifyArgs) -> Result<(), Failure> {
             failed.join(", ")
         )))
     }
+}
+
+/// Writes the outcome's curve, if it has one, to `folder/<name>.csv` as soon as the case ends.
+fn write_curve(folder: &Path, outcome: &Outcome) -> Result<(), Failure> {
+    let Some(curve) = &outcome.curve else {
+        return Ok(());
+    };
+    let path = folder.join(format!("{}.csv", outcome.name));
+    write_atomic(&path, curve.to_csv().as_bytes())
+        .map_err(|e| Failure::failed(format!("cannot write {}: {e}", path.display())))
 }
 
 fn print_outcome(o: &Outcome) {

@@ -1,7 +1,7 @@
 //! The validated case: SI units, every default filled in, ready to build a simulation.
 
 use super::raw::*;
-use crate::fluid::{FluidProperties, SolverSettings};
+use crate::fluid::{FluidProperties, SolverSettings, UniformStream};
 use crate::grid::{Boundary, Grid};
 use crate::ibm::IbmSettings;
 use crate::particles::{Motion, Particle};
@@ -26,6 +26,8 @@ pub struct Case {
     /// The resolved spheres (explicit or placed by a `[packing]`), in their initial state.
     pub particles: Vec<Particle>,
     pub ibm: IbmSettings,
+    /// A uniform stream kept by a fringe region (a body held in a free stream).
+    pub stream: Option<UniformStream>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -145,6 +147,11 @@ impl Case {
             ibm: Some(RawIbm {
                 forcing_iterations: Some(self.ibm.forcing_iterations as i64),
                 retraction: Some(self.ibm.retraction),
+            }),
+            stream: self.stream.map(|s| RawStream {
+                velocity: Some(s.velocity),
+                fringe: Some(s.fringe),
+                rate: Some(s.rate),
             }),
             packing: None,
             particles: (!self.particles.is_empty())

@@ -10,6 +10,7 @@ mod error;
 mod particles;
 mod raw;
 mod rheology;
+mod stream;
 mod validate;
 
 pub use case::{Case, HealthControl, OutputControl, StepControl, StopControl, TimeControl};

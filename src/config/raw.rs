@@ -15,6 +15,7 @@ pub struct RawCase {
     pub output: Option<RawOutput>,
     pub health: Option<RawHealth>,
     pub ibm: Option<RawIbm>,
+    pub stream: Option<RawStream>,
     pub packing: Option<RawPacking>,
     pub particles: Option<Vec<RawParticle>>,
 }
@@ -150,6 +151,14 @@ pub struct RawSpecies {
 pub struct RawIbm {
     pub forcing_iterations: Option<i64>,
     pub retraction: Option<f64>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RawStream {
+    pub velocity: Option<[f64; 3]>,
+    pub fringe: Option<[f64; 2]>,
+    pub rate: Option<f64>,
 }
 
 /// Parses TOML text into the raw schema, mapping every serde error to a one-line `CaseError`.

@@ -18,12 +18,17 @@ pub const DEFAULT_VISCOUS_TOLERANCE: f64 = 1e-8;
 /// Default most conjugate-gradient iterations of a coupled viscous solve.
 pub const DEFAULT_MAX_ITERATIONS: usize = 200;
 
-struct Checker<'a> {
-    file: &'a str,
+pub(super) struct Checker<'a> {
+    pub(super) file: &'a str,
 }
 
 impl Checker<'_> {
-    fn invalid(&self, key: &str, rule: &str, value: impl std::fmt::Display) -> CaseError {
+    pub(super) fn invalid(
+        &self,
+        key: &str,
+        rule: &str,
+        value: impl std::fmt::Display,
+    ) -> CaseError {
         CaseError::Invalid {
             file: self.file.into(),
             key: key.into(),
@@ -32,7 +37,7 @@ impl Checker<'_> {
         }
     }
 
-    fn missing(&self, key: &str, hint: &str) -> CaseError {
+    pub(super) fn missing(&self, key: &str, hint: &str) -> CaseError {
         CaseError::Missing {
             file: self.file.into(),
             key: key.into(),
@@ -40,7 +45,7 @@ impl Checker<'_> {
         }
     }
 
-    fn positive(&self, key: &str, value: f64) -> Result<f64, CaseError> {
+    pub(super) fn positive(&self, key: &str, value: f64) -> Result<f64, CaseError> {
         if value.is_finite() && value > 0.0 {
             Ok(value)
         } else {
@@ -48,14 +53,14 @@ impl Checker<'_> {
         }
     }
 
-    fn finite3(&self, key: &str, value: [f64; 3]) -> Result<[f64; 3], CaseError> {
+    pub(super) fn finite3(&self, key: &str, value: [f64; 3]) -> Result<[f64; 3], CaseError> {
         match value.iter().position(|v| !v.is_finite()) {
             None => Ok(value),
             Some(i) => Err(self.invalid(&format!("{key}[{i}]"), "be finite", value[i])),
         }
     }
 
-    fn count(&self, key: &str, value: i64, min: i64) -> Result<u64, CaseError> {
+    pub(super) fn count(&self, key: &str, value: i64, min: i64) -> Result<u64, CaseError> {
         if value >= min {
             Ok(value as u64)
         } else {
@@ -63,7 +68,7 @@ impl Checker<'_> {
         }
     }
 
-    fn below_one(&self, key: &str, value: f64) -> Result<f64, CaseError> {
+    pub(super) fn below_one(&self, key: &str, value: f64) -> Result<f64, CaseError> {
         if value.is_finite() && value > 0.0 && value < 1.0 {
             Ok(value)
         } else {
@@ -250,20 +255,21 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
     };
 
     let acceleration: [f64; 3] = std::array::from_fn(|d| gravity[d] + body_force[d]);
+    let (particles, ibm) = super::particles::particles(raw, &grid, file)?;
+    let stream = super::stream::stream(&ck, raw.stream.as_ref(), &grid, &particles)?;
     let moving_wall = grid
         .boundaries
         .iter()
         .flatten()
         .any(|b| b.velocity().iter().any(|&v| v != 0.0));
     if let StepControl::Cfl { dt_max: None, .. } = time.step {
-        if !moving_wall && acceleration.iter().all(|&a| a == 0.0) {
+        if !moving_wall && stream.is_none() && acceleration.iter().all(|&a| a == 0.0) {
             return Err(ck.missing(
                 "time.dt_max",
-                "the fluid starts at rest with no body force and no moving wall, so the CFL condition does not bound the first step; give time.dt_max or a fixed time.dt",
+                "the fluid starts at rest with no body force, no moving wall and no stream, so the CFL condition does not bound the first step; give time.dt_max or a fixed time.dt",
             ));
         }
     }
-    let (particles, ibm) = super::particles::particles(raw, &grid, file)?;
     Ok(Case {
         size,
         grid,
@@ -280,6 +286,7 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
         health,
         particles,
         ibm,
+        stream,
     })
 }
 

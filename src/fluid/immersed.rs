@@ -25,3 +25,22 @@ impl ImmersedForcing for NoForcing {
     fn predict(&mut self, _: &Grid, _: &mut [Field; 3]) {}
     fn correct(&mut self, _: &Grid, _: &mut [Field; 3], _: f64) {}
 }
+
+/// Two forcings in turn: `.0` predicts and corrects before `.1` (a fringe, then the immersed
+/// spheres, so that the spheres' no-slip condition is the last word on the predictor).
+pub struct Both<'a>(
+    pub &'a mut dyn ImmersedForcing,
+    pub &'a mut dyn ImmersedForcing,
+);
+
+impl ImmersedForcing for Both<'_> {
+    fn predict(&mut self, grid: &Grid, rhs: &mut [Field; 3]) {
+        self.0.predict(grid, rhs);
+        self.1.predict(grid, rhs);
+    }
+
+    fn correct(&mut self, grid: &Grid, velocity: &mut [Field; 3], tau: f64) {
+        self.0.correct(grid, velocity, tau);
+        self.1.correct(grid, velocity, tau);
+    }
+}

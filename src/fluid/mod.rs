@@ -11,6 +11,7 @@
 mod advection;
 mod coupled_viscous;
 mod diagnostics;
+mod fringe;
 mod immersed;
 mod projection;
 mod step;
@@ -24,7 +25,8 @@ pub use coupled_viscous::CoupledViscous;
 pub use diagnostics::{
     cfl_number, divergence_field, kinetic_energy, max_divergence, max_speed_per_axis,
 };
-pub use immersed::{ImmersedForcing, NoForcing};
+pub use fringe::UniformStream;
+pub use immersed::{Both, ImmersedForcing, NoForcing};
 pub use projection::Projection;
 pub use step::{
     Bdf2, FluidProperties, FluidSolver, FluidState, PhaseSeconds, SolverSettings, StepStats,

@@ -166,7 +166,7 @@ pub struct StepStats {
 pub struct PhaseSeconds {
     pub explicit: f64,
     pub viscous: f64,
-    /// The immersed boundary's correction (zero without one).
+    /// The immersed forcing's estimate and correction (zero without one).
     pub forcing: f64,
     pub projection: f64,
 }
@@ -277,7 +277,9 @@ impl FluidSolver {
             dt,
             &mut self.rhs,
         );
+        let predict_start = clock.elapsed().as_secs_f64();
         forcing.predict(grid, &mut self.rhs);
+        let predict_seconds = clock.elapsed().as_secs_f64() - predict_start;
 
         if let ViscousSolve::Coupled(v) = &mut self.viscous {
             let previous = state.previous_dt.map(|_| &state.previous_velocity);
@@ -345,9 +347,9 @@ impl FluidSolver {
             pressure,
             viscous,
             seconds: PhaseSeconds {
-                explicit: explicit_done,
+                explicit: explicit_done - predict_seconds,
                 viscous: viscous_done - explicit_done,
-                forcing: forcing_done - viscous_done,
+                forcing: forcing_done - viscous_done + predict_seconds,
                 projection: projection_done - forcing_done,
             },
         }

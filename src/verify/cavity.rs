@@ -130,6 +130,7 @@ fn outcome(name: &str, reynolds: f64, reference: &[(f64, f64)], t_max: f64) -> O
         source: "Ghia, Ghia & Shin 1982, J. Comput. Phys. 48, 387, Table I".into(),
         detail: format!("steady at t = {time:.2} L/U after {steps} steps"),
         seconds: start.elapsed().as_secs_f64(),
+        curve: None,
     }
 }
 

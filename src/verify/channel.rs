@@ -84,6 +84,7 @@ fn outcome(name: &str, quantity: &str, source: &str, channel: Channel) -> Outcom
         source: source.into(),
         detail: format!("steady after {steps} steps of Δt = 0.05 H²/ν"),
         seconds: start.elapsed().as_secs_f64(),
+        curve: None,
     }
 }
 

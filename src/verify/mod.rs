@@ -4,6 +4,7 @@
 
 mod cavity;
 mod channel;
+mod held_sphere;
 mod multigrid;
 mod settling;
 mod taylor_green;
@@ -12,6 +13,7 @@ mod zick_homsy;
 
 pub use cavity::{ghia_re1000_centreline, ghia_re100_centreline, GHIA_RE1000_U, GHIA_RE100_U};
 pub use channel::{couette_profile, free_slip_half_channel, poiseuille_profile};
+pub use held_sphere::{clift_grace_weber, HeldDrag, HeldSphere};
 pub use multigrid::{multigrid_neumann_64, multigrid_periodic_64, projection_divergence};
 pub use settling::{
     shear_sphere_rotation, shear_spin_ratio, ten_cate, ten_cate_case, ten_cate_case_outcome,
@@ -53,6 +55,30 @@ pub struct Outcome {
     pub detail: String,
     /// Wall time of the case [s].
     pub seconds: f64,
+    /// A measured curve behind the figure (a settling history), written by `--curves`.
+    #[serde(skip)]
+    pub curve: Option<Curve>,
+}
+
+/// A table of measured values: named columns, one row per sample.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Curve {
+    pub columns: Vec<&'static str>,
+    pub rows: Vec<Vec<f64>>,
+}
+
+impl Curve {
+    /// The table as CSV, values in full precision.
+    pub fn to_csv(&self) -> String {
+        let mut text = self.columns.join(",");
+        text.push('\n');
+        for row in &self.rows {
+            let cells: Vec<String> = row.iter().map(|v| format!("{v:e}")).collect();
+            text.push_str(&cells.join(","));
+            text.push('\n');
+        }
+        text
+    }
 }
 
 /// A registered case.
@@ -202,13 +228,13 @@ pub fn registry() -> Vec<Case> {
         Case {
             name: "ten_cate_e1_peak_velocity",
             quick: false,
-            summary: "sphere settling in a box, ten Cate E1 (Re 1.5), d/h = 12 (u_max within 5 %)",
+            summary: "sphere settling in a box, ten Cate E1 (Re 1.5), d/h = 24 (u_max within 3 %)",
             run: ten_cate_e1_peak_velocity,
         },
         Case {
             name: "ten_cate_e4_peak_velocity",
             quick: false,
-            summary: "sphere settling in a box, ten Cate E4 (Re 32), d/h = 12 (u_max within 5 %)",
+            summary: "sphere settling in a box, ten Cate E4 (Re 32), d/h = 24 (u_max within 3 %)",
             run: ten_cate_e4_peak_velocity,
         },
         Case {

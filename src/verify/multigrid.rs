@@ -64,6 +64,7 @@ fn factor_outcome(name: &str, periodic: bool) -> Outcome {
         source: "design guide §3 (healthy cell-centred V-cycle: 0.1–0.15 in 3-D)".into(),
         detail: format!("per-cycle reductions: {}", per_cycle.join(" ")),
         seconds: start.elapsed().as_secs_f64(),
+        curve: None,
     }
 }
 
@@ -121,5 +122,6 @@ pub fn projection_divergence() -> Outcome {
             stats.convergence_factor()
         ),
         seconds: start.elapsed().as_secs_f64(),
+        curve: None,
     }
 }

@@ -13,7 +13,7 @@
 //! (walls at $\pm H/2$ moving at $\pm U$, $\dot\gamma = 2U/H$) turns at $\omega = -\dot\gamma/2$
 //! about the vorticity axis in the Stokes limit.
 
-use super::Outcome;
+use super::{Curve, Outcome};
 use crate::config::Case;
 use crate::simulation::Simulation;
 use std::time::Instant;
@@ -140,17 +140,21 @@ pub fn ten_cate_case_outcome(experiment: &TenCate, scale: usize, tolerance: f64)
             100.0 * error
         ),
         seconds: clock.elapsed().as_secs_f64(),
+        curve: Some(Curve {
+            columns: vec!["time_s", "settling_velocity_m_s", "gap_to_bottom_m"],
+            rows: run.history.iter().map(|&(t, u, g)| vec![t, u, g]).collect(),
+        }),
     }
 }
 
-/// `ten_cate_e1_peak_velocity` at d/h = 12, within 5 %.
+/// `ten_cate_e1_peak_velocity` at d/h = 24, within 3 %.
 pub fn ten_cate_e1_peak_velocity() -> Outcome {
-    ten_cate_case_outcome(&TEN_CATE_E1, 1, 0.05)
+    ten_cate_case_outcome(&TEN_CATE_E1, 2, 0.03)
 }
 
-/// `ten_cate_e4_peak_velocity` at d/h = 12, within 5 %.
+/// `ten_cate_e4_peak_velocity` at d/h = 24, within 3 %.
 pub fn ten_cate_e4_peak_velocity() -> Outcome {
-    ten_cate_case_outcome(&TEN_CATE_E4, 1, 0.05)
+    ten_cate_case_outcome(&TEN_CATE_E4, 2, 0.03)
 }
 
 /// The spin $\omega_z/(-\dot\gamma/2)$ of a free neutrally buoyant sphere of `cells_per_diameter`
@@ -226,5 +230,6 @@ pub fn shear_sphere_rotation() -> Outcome {
         source: "Stokes-flow torque balance (Jeffery 1922; VALIDATION.md §0 St, issue 4)".into(),
         detail: "d/h = 16, walls 4 d apart, γ̇d²/ν = 0.01, after one d²/ν".into(),
         seconds: clock.elapsed().as_secs_f64(),
+        curve: None,
     }
 }

@@ -116,6 +116,7 @@ fn order_outcome(
         source: "Taylor–Green vortex, exact solution (VALIDATION.md §5.3)".into(),
         detail,
         seconds: start.elapsed().as_secs_f64(),
+        curve: None,
     }
 }
 

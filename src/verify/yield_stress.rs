@@ -274,6 +274,7 @@ fn hb_outcome(name: &str, quantity: &str, limit: f64, measure: fn(&HbErrors) -> 
         source: "VALIDATION.md §5.1, Herschel–Bulkley plane Poiseuille flow".into(),
         detail,
         seconds,
+        curve: None,
     }
 }
 
@@ -363,6 +364,7 @@ pub fn hb_regularisation_error() -> Outcome {
         source: "VALIDATION.md §5.4 (G = h = μ_p = 1, so M = m), 256 cells across 2h".into(),
         detail,
         seconds: start.elapsed().as_secs_f64(),
+        curve: None,
     }
 }
 
@@ -414,6 +416,7 @@ pub fn power_law_poiseuille_order() -> Outcome {
             errors[0], errors[1], errors[2], orders[0], orders[1]
         ),
         seconds: start.elapsed().as_secs_f64(),
+        curve: None,
     }
 }
 
@@ -454,6 +457,7 @@ pub fn bingham_couette_linear() -> Outcome {
             run.state.step
         ),
         seconds: start.elapsed().as_secs_f64(),
+        curve: None,
     }
 }
 
@@ -511,6 +515,7 @@ pub fn bingham_contrast_1e6() -> Outcome {
             run.state.step, run.converged
         ),
         seconds: start.elapsed().as_secs_f64(),
+        curve: None,
     }
 }
 
@@ -565,5 +570,6 @@ pub fn bingham_arrest_and_startup() -> Outcome {
             rates.len()
         ),
         seconds: start.elapsed().as_secs_f64(),
+        curve: None,
     }
 }

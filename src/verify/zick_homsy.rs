@@ -140,6 +140,7 @@ pub fn zick_homsy_case(
             100.0 * error
         ),
         seconds: clock.elapsed().as_secs_f64(),
+        curve: None,
     }
 }
 
@@ -190,5 +191,6 @@ pub fn zick_homsy_resolution() -> Outcome {
             .collect::<Vec<_>>()
             .join("; "),
         seconds: clock.elapsed().as_secs_f64(),
+        curve: None,
     }
 }

@@ -72,3 +72,41 @@ diameter = 0.008
 density = 1500.0
 position = [0.012, 0.012, 0.02]
 "#;
+
+/// A sphere (8 cells across) held in a uniform stream along x through a periodic 32 × 16 × 16
+/// box walled along z, the fringe over the last 12 cells; Re = ρ U d/μ = 8.
+pub const SMALL_STREAM: &str = r#"
+[domain]
+size = [0.032, 0.016, 0.016]
+cells = [32, 16, 16]
+
+[boundary]
+x_min = "periodic"
+x_max = "periodic"
+y_min = "periodic"
+y_max = "periodic"
+z_min = "wall"
+z_max = "wall"
+
+[fluid]
+density = 1000.0
+viscosity = 0.1
+
+[time]
+steps = 6
+cfl = 0.5
+
+[output]
+series_every = 2
+fields_interval = 0.0
+
+[stream]
+velocity = [0.1, 0.0, 0.0]
+fringe = [0.02, 0.032]
+
+[[particles]]
+diameter = 0.008
+density = 1000.0
+position = [0.008, 0.008, 0.008]
+motion = "fixed"
+"#;

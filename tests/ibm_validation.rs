@@ -1,7 +1,9 @@
 //! Resolved spheres against published and exact results at coarse resolution (issue 4); the
 //! finer `settle verify` cases and their measured values are in docs/VALIDATION.md.
 
-use settle::verify::{array_drag, shear_spin_ratio, ten_cate, TEN_CATE_E1};
+use settle::verify::{
+    array_drag, clift_grace_weber, shear_spin_ratio, ten_cate, HeldSphere, TEN_CATE_E1,
+};
 
 /// Zick & Homsy 1982 (J. Fluid Mech. 115, 13), K = 4.292 at φ = 0.125. At d/h = 9.9 the
 /// retracted markers leave K 7.4 % high (1.3 % at d/h = 19.9, see `zick_homsy_resolution`):
@@ -41,4 +43,29 @@ fn ten_cate_e1_peak_velocity_coarse() {
     );
     let last = run.history.last().unwrap();
     assert!(last.2 < 0.002 && last.1 < 0.6 * peak, "end {last:?}");
+}
+
+/// Clift, Grace & Weber 1978: C_d(20) = 2.715 for a sphere in an unbounded stream. Held in a
+/// 16d × 8d × 8d periodic box at d/h = 8, C_d is 6.4 % high: about 0.8 % of it is the
+/// confinement of the 8d-wide box (5.6 % high at 16d), the rest the coarse resolution (see
+/// `docs/VALIDATION.md`). Within 8 %, and steady: the mean over the last d/U moves by less than
+/// 0.5 % from the one before.
+#[test]
+fn clift_grace_weber_re20_coarse() {
+    let drag = HeldSphere {
+        reynolds: 20.0,
+        cells_per_diameter: 8,
+        length: 16.0,
+        width: 8.0,
+        end_time: 8.0,
+    }
+    .run();
+    let error = drag.drag_coefficient / clift_grace_weber(20.0) - 1.0;
+    assert!(
+        error.abs() < 0.08,
+        "C_d = {} ({:+.2} %)",
+        drag.drag_coefficient,
+        100.0 * error
+    );
+    assert!(drag.drift.abs() < 5e-3, "drift {}", drag.drift);
 }

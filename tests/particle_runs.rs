@@ -203,3 +203,50 @@ fn a_uniform_stream_without_a_body_stays_uniform_through_its_fringe() {
     assert!(deviation(0, 0.1) < 1e-14, "u: {}", deviation(0, 0.1));
     assert!(deviation(1, 0.0) < 1e-14 && deviation(2, 0.0) < 1e-14);
 }
+
+/// Galilean invariance: a sphere towed at −U through fluid at rest (`prescribed`) feels the
+/// drag of the same sphere held in fluid that starts at +U, in a periodic box (no fringe, no
+/// walls, so the two are the same problem seen from two frames). They differ by where the moving
+/// sphere sits on the grid: the ratio oscillates by about ±1 % with a period of one cell of
+/// travel (measured), so the drags are compared as means over four cells of travel, within 1 %.
+/// The towed sphere moves exactly at its velocity.
+#[test]
+fn a_towed_sphere_feels_the_drag_of_a_held_one_in_the_oncoming_stream() {
+    let periodic = SMALL_STREAM
+        .replace("z_min = \"wall\"", "z_min = \"periodic\"")
+        .replace("z_max = \"wall\"", "z_max = \"periodic\"")
+        .replace("cfl = 0.5", "dt = 0.002");
+    let end = periodic.find("[stream]").unwrap();
+    let body = |motion: &str| {
+        format!(
+            "{}[[particles]]\ndiameter = 0.008\ndensity = 1000.0\nposition = [0.016, 0.008, 0.008]\n{motion}\n",
+            &periodic[..end]
+        )
+    };
+    let mut held = Simulation::new(&Case::from_toml(&body("motion = \"fixed\""), "held").unwrap());
+    held.state.velocity[0].fill(0.1);
+    held.state.previous_velocity = held.state.velocity.clone();
+    let towed_case = body("motion = \"prescribed\"\nvelocity = [-0.1, 0.0, 0.0]");
+    let mut towed = Simulation::new(&Case::from_toml(&towed_case, "towed").unwrap());
+    // 0.2 mm (a fifth of a cell) per step; the last 20 steps are averaged.
+    let (dt, steps, averaged) = (0.002, 60, 20);
+    let (mut f_held, mut f_towed) = (nalgebra::Vector3::zeros(), nalgebra::Vector3::zeros());
+    for step in 0..steps {
+        held.step(dt);
+        towed.step(dt);
+        if step >= steps - averaged {
+            f_held += held.loads[0].force / averaged as f64;
+            f_towed += towed.loads[0].force / averaged as f64;
+        }
+    }
+    assert!(f_held.x > 0.0, "drag along the stream: {f_held:?}");
+    assert!(
+        (f_towed - f_held).norm() < 0.01 * f_held.norm(),
+        "held {f_held:?}, towed {f_towed:?}"
+    );
+    let travelled = 0.016 - towed.particles[0].position.x;
+    assert!(
+        (travelled - 0.1 * dt * steps as f64).abs() < 1e-12,
+        "{travelled}"
+    );
+}

@@ -172,3 +172,27 @@ mod tests {
         }
     }
 }
+
+/// `clift_grace_weber_re20`: $C_d$ at Re 20, d/h = 16, box 16d × 8d × 8d, within 3 %.
+pub fn clift_grace_weber_re20() -> Outcome {
+    HeldSphere {
+        reynolds: 20.0,
+        cells_per_diameter: 16,
+        length: 16.0,
+        width: 8.0,
+        end_time: 10.0,
+    }
+    .outcome("clift_grace_weber_re20", 0.03)
+}
+
+/// `clift_grace_weber_re100`: $C_d$ at Re 100, d/h = 16, box 16d × 8d × 8d, within 3 %.
+pub fn clift_grace_weber_re100() -> Outcome {
+    HeldSphere {
+        reynolds: 100.0,
+        cells_per_diameter: 16,
+        length: 16.0,
+        width: 8.0,
+        end_time: 16.0,
+    }
+    .outcome("clift_grace_weber_re100", 0.03)
+}

@@ -13,7 +13,9 @@ mod zick_homsy;
 
 pub use cavity::{ghia_re1000_centreline, ghia_re100_centreline, GHIA_RE1000_U, GHIA_RE100_U};
 pub use channel::{couette_profile, free_slip_half_channel, poiseuille_profile};
-pub use held_sphere::{clift_grace_weber, HeldDrag, HeldSphere};
+pub use held_sphere::{
+    clift_grace_weber, clift_grace_weber_re100, clift_grace_weber_re20, HeldDrag, HeldSphere,
+};
 pub use multigrid::{multigrid_neumann_64, multigrid_periodic_64, projection_divergence};
 pub use settling::{
     shear_sphere_rotation, shear_spin_ratio, ten_cate, ten_cate_case, ten_cate_case_outcome,
@@ -236,6 +238,18 @@ pub fn registry() -> Vec<Case> {
             quick: false,
             summary: "sphere settling in a box, ten Cate E4 (Re 32), d/h = 24 (u_max within 3 %)",
             run: ten_cate_e4_peak_velocity,
+        },
+        Case {
+            name: "clift_grace_weber_re20",
+            quick: false,
+            summary: "sphere held in a stream, Re 20, d/h = 16, 16d × 8d × 8d (C_d within 3 %)",
+            run: clift_grace_weber_re20,
+        },
+        Case {
+            name: "clift_grace_weber_re100",
+            quick: false,
+            summary: "sphere held in a stream, Re 100, d/h = 16, 16d × 8d × 8d (C_d within 3 %)",
+            run: clift_grace_weber_re100,
         },
         Case {
             name: "shear_sphere_rotation",

@@ -161,18 +161,6 @@ motion = "fixed"
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_standard_curve_matches_the_tabulated_values() {
-        for (re, cd) in [(1.0, 27.16), (10.0, 4.258), (20.0, 2.715), (100.0, 1.087)] {
-            assert!((clift_grace_weber(re) / cd - 1.0).abs() < 1e-3, "Re {re}");
-        }
-    }
-}
-
 /// `clift_grace_weber_re20`: $C_d$ at Re 20, d/h = 16, box 16d × 8d × 8d, within 3 %.
 pub fn clift_grace_weber_re20() -> Outcome {
     HeldSphere {
@@ -195,4 +183,16 @@ pub fn clift_grace_weber_re100() -> Outcome {
         end_time: 16.0,
     }
     .outcome("clift_grace_weber_re100", 0.03)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_standard_curve_matches_the_tabulated_values() {
+        for (re, cd) in [(1.0, 27.16), (10.0, 4.258), (20.0, 2.715), (100.0, 1.087)] {
+            assert!((clift_grace_weber(re) / cd - 1.0).abs() < 1e-3, "Re {re}");
+        }
+    }
 }

@@ -156,6 +156,19 @@ fn the_bundled_ten_cate_example_is_a_valid_case() {
 }
 
 #[test]
+fn the_bundled_held_sphere_example_is_the_coarse_clift_grace_weber_case() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("sweeps/examples/held_sphere_re20.toml");
+    let case = Case::load(&path).unwrap();
+    let stream = case.stream.expect("a stream");
+    let p = &case.particles[0];
+    let reynolds = case.fluid.density * stream.velocity[0] * p.diameter
+        / case.fluid.rheology.constant_viscosity().unwrap();
+    assert!((reynolds - 20.0).abs() < 1e-9, "Re = {reynolds}");
+    assert!((p.diameter / case.grid.spacing[0] - 8.0).abs() < 1e-9);
+}
+
+#[test]
 fn a_sphere_held_in_a_stream_feels_more_than_the_stokes_drag_along_it() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("stream.toml"), SMALL_STREAM).unwrap();

@@ -1,9 +1,12 @@
 //! Results do not depend on the thread count: a 32³ cavity (large enough for the parallel
 //! kernels to split) advanced 8 steps on 1 and on 2 threads gives bit-identical fields, for a
-//! Newtonian fluid and for a Bingham fluid (coupled viscous solve, CG reductions).
+//! Newtonian fluid and for a Bingham fluid (coupled viscous solve, CG reductions); and a box
+//! of settling spheres (parallel marker loops and spreading) gives bit-identical fields and
+//! particle states.
 
 use settle::config::Case;
 use settle::fluid::{FluidSolver, FluidState};
+use settle::simulation::Simulation;
 
 const CASE: &str = r#"
 [domain]
@@ -72,4 +75,59 @@ fn fields_are_bit_identical_on_one_and_two_threads() {
 fn bingham_fields_are_bit_identical_on_one_and_two_threads() {
     let text = CASE.replace("viscosity = 0.001\n", "") + BINGHAM;
     assert_identical(&text);
+}
+
+/// Eight spheres placed by a packing in a 32³ box walled along gravity.
+const SPHERES: &str = r#"
+[domain]
+size = [0.032, 0.032, 0.032]
+cells = [32, 32, 32]
+[boundary]
+x_min = "periodic"
+x_max = "periodic"
+y_min = "periodic"
+y_max = "periodic"
+z_min = "wall"
+z_max = "wall"
+[fluid]
+density = 1000.0
+viscosity = 0.05
+gravity = [0.0, 0.0, -9.81]
+[time]
+steps = 8
+[packing]
+seed = 2
+volume_fraction = 0.065
+[[packing.species]]
+diameter = 0.008
+density = 1500.0
+"#;
+
+#[test]
+fn settling_spheres_are_bit_identical_on_one_and_two_threads() {
+    let case = Case::from_toml(SPHERES, "spheres.toml").unwrap();
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let mut sim = Simulation::new(&case);
+            for _ in 0..8 {
+                let dt = sim.cfl_time_step(0.5, None).unwrap();
+                sim.step(dt);
+            }
+            sim
+        })
+    };
+    let (one, two) = (run(1), run(2));
+    assert!(one.particles.len() >= 8, "{} spheres", one.particles.len());
+    for c in 0..3 {
+        assert!(
+            one.state.velocity[c].data == two.state.velocity[c].data,
+            "component {c} differs"
+        );
+    }
+    assert!(one.particles == two.particles, "particle states differ");
+    assert!(one.loads == two.loads, "loads differ");
 }

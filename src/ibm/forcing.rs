@@ -161,25 +161,25 @@ impl ImmersedSpheres {
     }
 
     /// Spreads `value(body, marker)` (a vector per marker, scaled by $\Delta V_l/h^3$) into
-    /// `fields`, marker by marker in a fixed order.
+    /// `fields`: the three components in parallel, each marker by marker in a fixed order, so
+    /// the sums do not depend on the thread count.
     fn spread(
         &self,
         grid: &Grid,
         fields: &mut [Field; 3],
-        value: impl Fn(&Body, usize) -> Vector3<f64>,
+        value: impl Fn(&Body, usize) -> Vector3<f64> + Sync,
     ) {
-        let layouts: [_; 3] = std::array::from_fn(|c| grid.face_layout(c));
         let scale = 1.0 / grid.cell_volume();
-        for body in &self.bodies {
-            let markers = &self.marker_sets[body.markers].1;
-            for (l, r) in markers.offsets.iter().enumerate() {
-                let v = value(body, l) * markers.volume * scale;
-                let point = body.centre + r;
-                for (c, field) in fields.iter_mut().enumerate() {
-                    Stencil::new(grid, &layouts[c], c, &point).spread(field, v[c]);
+        fields.par_iter_mut().enumerate().for_each(|(c, field)| {
+            let layout = grid.face_layout(c);
+            for body in &self.bodies {
+                let markers = &self.marker_sets[body.markers].1;
+                for (l, r) in markers.offsets.iter().enumerate() {
+                    let v = value(body, l)[c] * markers.volume * scale;
+                    Stencil::new(grid, &layout, c, &(body.centre + r)).spread(field, v);
                 }
             }
-        }
+        });
     }
 }
 

@@ -185,6 +185,55 @@ pub fn clift_grace_weber_re100() -> Outcome {
     .outcome("clift_grace_weber_re100", 0.03)
 }
 
+/// `held_sphere_box_size`: the confinement study at d/h = 8. $C_d$ at Re 20 and 100 in boxes
+/// 4d, 8d and 16d wide (16d long), and 32d long (8d wide) at Re 100; the 8d-wide, 16d-long box
+/// be within 1 % of both the 16d-wide and the 32d-long one.
+pub fn held_sphere_box_size() -> Outcome {
+    let clock = Instant::now();
+    let drag = |reynolds: f64, length: f64, width: f64| {
+        HeldSphere {
+            reynolds,
+            cells_per_diameter: 8,
+            length,
+            width,
+            end_time: if reynolds < 50.0 { 8.0 } else { 16.0 },
+        }
+        .run()
+        .drag_coefficient
+    };
+    let mut detail = Vec::new();
+    let mut worst: f64 = 0.0;
+    for reynolds in [20.0, 100.0] {
+        let by_width: Vec<f64> = [4.0, 8.0, 16.0]
+            .iter()
+            .map(|&w| drag(reynolds, 16.0, w))
+            .collect();
+        worst = worst.max((by_width[1] / by_width[2] - 1.0).abs());
+        detail.push(format!(
+            "Re {reynolds}: C_d = {:.4}, {:.4}, {:.4} at W = 4d, 8d, 16d",
+            by_width[0], by_width[1], by_width[2]
+        ));
+        if reynolds == 100.0 {
+            let long = drag(reynolds, 32.0, 8.0);
+            detail.push(format!("C_d = {long:.4} at L = 32d, W = 8d"));
+            worst = worst.max((by_width[1] / long - 1.0).abs());
+        }
+    }
+    Outcome {
+        name: "held_sphere_box_size".into(),
+        quantity: "largest relative change of C_d from the 16d × 8d × 8d box to a 16d-wide or a 32d-long one".into(),
+        measured: worst,
+        reference: 0.0,
+        error: worst,
+        criterion: "≤ 0.01".into(),
+        passed: worst <= 0.01,
+        source: "box-size study for the Clift–Grace–Weber cases (VALIDATION.md §3)".into(),
+        detail: format!("d/h = 8; {}", detail.join("; ")),
+        seconds: clock.elapsed().as_secs_f64(),
+        curve: None,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -14,7 +14,8 @@ mod zick_homsy;
 pub use cavity::{ghia_re1000_centreline, ghia_re100_centreline, GHIA_RE1000_U, GHIA_RE100_U};
 pub use channel::{couette_profile, free_slip_half_channel, poiseuille_profile};
 pub use held_sphere::{
-    clift_grace_weber, clift_grace_weber_re100, clift_grace_weber_re20, HeldDrag, HeldSphere,
+    clift_grace_weber, clift_grace_weber_re100, clift_grace_weber_re20, held_sphere_box_size,
+    HeldDrag, HeldSphere,
 };
 pub use multigrid::{multigrid_neumann_64, multigrid_periodic_64, projection_divergence};
 pub use settling::{
@@ -250,6 +251,12 @@ pub fn registry() -> Vec<Case> {
             quick: false,
             summary: "sphere held in a stream, Re 100, d/h = 16, 16d × 8d × 8d (C_d within 3 %)",
             run: clift_grace_weber_re100,
+        },
+        Case {
+            name: "held_sphere_box_size",
+            quick: false,
+            summary: "held sphere, Re 20 and 100, d/h = 8: C_d with the box width and length",
+            run: held_sphere_box_size,
         },
         Case {
             name: "shear_sphere_rotation",

@@ -57,6 +57,7 @@ fn clift_grace_weber_re20_coarse() {
         cells_per_diameter: 8,
         length: 16.0,
         width: 8.0,
+        upstream: 4.0,
         end_time: 8.0,
     }
     .run();

@@ -37,6 +37,8 @@ pub struct HeldSphere {
     pub length: f64,
     /// $W/d$ across it.
     pub width: f64,
+    /// Distance from the fringe's end (through the periodic wrap) to the sphere's centre, $/d$.
+    pub upstream: f64,
     /// $T$, the run's end in $d/U_\infty$.
     pub end_time: f64,
 }
@@ -81,7 +83,7 @@ fringe = [{fringe_start}, {length}]
 [[particles]]
 diameter = 1.0
 density = 1.0
-position = [4.0, {c}, {c}]
+position = [{x}, {c}, {c}]
 motion = "fixed"
 "#,
             nx = n(length),
@@ -90,6 +92,7 @@ motion = "fixed"
             end = self.end_time,
             fringe_start = length - 3.0,
             c = 0.5 * width,
+            x = self.upstream,
         )
     }
 
@@ -168,6 +171,7 @@ pub fn clift_grace_weber_re20() -> Outcome {
         cells_per_diameter: 16,
         length: 16.0,
         width: 8.0,
+        upstream: 4.0,
         end_time: 10.0,
     }
     .outcome("clift_grace_weber_re20", 0.03)
@@ -180,22 +184,25 @@ pub fn clift_grace_weber_re100() -> Outcome {
         cells_per_diameter: 16,
         length: 16.0,
         width: 8.0,
+        upstream: 4.0,
         end_time: 16.0,
     }
     .outcome("clift_grace_weber_re100", 0.03)
 }
 
 /// `held_sphere_box_size`: the confinement study at d/h = 8. $C_d$ at Re 20 and 100 in boxes
-/// 4d, 8d and 16d wide (16d long), and 32d long (8d wide) at Re 100; the 8d-wide, 16d-long box
-/// be within 1 % of both the 16d-wide and the 32d-long one.
+/// 4d, 8d and 16d wide (16d long, the sphere 4d downstream of the fringe), 32d long (8d wide),
+/// and 32d long with the sphere 8d downstream of the fringe; the 16d × 8d × 8d box with 4d must
+/// be within 1 % of each larger one.
 pub fn held_sphere_box_size() -> Outcome {
     let clock = Instant::now();
-    let drag = |reynolds: f64, length: f64, width: f64| {
+    let drag = |reynolds: f64, length: f64, width: f64, upstream: f64| {
         HeldSphere {
             reynolds,
             cells_per_diameter: 8,
             length,
             width,
+            upstream,
             end_time: if reynolds < 50.0 { 8.0 } else { 16.0 },
         }
         .run()
@@ -206,22 +213,22 @@ pub fn held_sphere_box_size() -> Outcome {
     for reynolds in [20.0, 100.0] {
         let by_width: Vec<f64> = [4.0, 8.0, 16.0]
             .iter()
-            .map(|&w| drag(reynolds, 16.0, w))
+            .map(|&w| drag(reynolds, 16.0, w, 4.0))
             .collect();
-        worst = worst.max((by_width[1] / by_width[2] - 1.0).abs());
-        detail.push(format!(
-            "Re {reynolds}: C_d = {:.4}, {:.4}, {:.4} at W = 4d, 8d, 16d",
-            by_width[0], by_width[1], by_width[2]
-        ));
-        if reynolds == 100.0 {
-            let long = drag(reynolds, 32.0, 8.0);
-            detail.push(format!("C_d = {long:.4} at L = 32d, W = 8d"));
-            worst = worst.max((by_width[1] / long - 1.0).abs());
+        let long = drag(reynolds, 32.0, 8.0, 4.0);
+        let far = drag(reynolds, 32.0, 8.0, 8.0);
+        let base = by_width[1];
+        for other in [by_width[2], long, far] {
+            worst = worst.max((base / other - 1.0).abs());
         }
+        detail.push(format!(
+            "Re {reynolds}: C_d = {:.4}, {base:.4}, {:.4} at W = 4d, 8d, 16d; {long:.4} at L = 32d; {far:.4} at L = 32d, 8d downstream of the fringe",
+            by_width[0], by_width[2]
+        ));
     }
     Outcome {
         name: "held_sphere_box_size".into(),
-        quantity: "largest relative change of C_d from the 16d × 8d × 8d box to a 16d-wide or a 32d-long one".into(),
+        quantity: "largest relative change of C_d from the 16d × 8d × 8d box to a wider, a longer or a longer-upstream one".into(),
         measured: worst,
         reference: 0.0,
         error: worst,

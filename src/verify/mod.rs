@@ -255,7 +255,7 @@ pub fn registry() -> Vec<Case> {
         Case {
             name: "held_sphere_box_size",
             quick: false,
-            summary: "held sphere, Re 20 and 100, d/h = 8: C_d with the box width and length",
+            summary: "held sphere, Re 20 and 100, d/h = 8: C_d against the box width, length, inflow (≤ 1 %)",
             run: held_sphere_box_size,
         },
         Case {

@@ -49,7 +49,8 @@ pub struct CoupledStats {
 }
 
 impl Simulation {
-    /// The case's fluid at rest (in hydrostatic balance) with its spheres.
+    /// The case's fluid at rest (in hydrostatic balance), or moving as its `[stream]`, with its
+    /// spheres.
     pub fn new(case: &Case) -> Self {
         let solver = FluidSolver::new(case.grid.clone(), case.fluid, case.solver);
         let mut state = FluidState::hydrostatic(&case.grid, &case.fluid);

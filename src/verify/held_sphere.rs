@@ -164,15 +164,16 @@ motion = "fixed"
     }
 }
 
-/// `clift_grace_weber_re20`: $C_d$ at Re 20, d/h = 16, box 16d × 8d × 8d, within 3 %.
+/// `clift_grace_weber_re20`: $C_d$ at Re 20, d/h = 16, box 16d × 16d × 16d (at Re 20 the
+/// 8d-wide box adds 0.7 %), within 3 %.
 pub fn clift_grace_weber_re20() -> Outcome {
     HeldSphere {
         reynolds: 20.0,
         cells_per_diameter: 16,
         length: 16.0,
-        width: 8.0,
+        width: 16.0,
         upstream: 4.0,
-        end_time: 10.0,
+        end_time: 8.0,
     }
     .outcome("clift_grace_weber_re20", 0.03)
 }

@@ -243,7 +243,7 @@ pub fn registry() -> Vec<Case> {
         Case {
             name: "clift_grace_weber_re20",
             quick: false,
-            summary: "sphere held in a stream, Re 20, d/h = 16, 16d × 8d × 8d (C_d within 3 %)",
+            summary: "sphere held in a stream, Re 20, d/h = 16, 16d × 16d × 16d (C_d within 3 %)",
             run: clift_grace_weber_re20,
         },
         Case {

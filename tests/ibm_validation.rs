@@ -2,7 +2,7 @@
 //! finer `settle verify` cases and their measured values are in docs/VALIDATION.md.
 
 use settle::verify::{
-    array_drag, clift_grace_weber, shear_spin_ratio, ten_cate, HeldSphere, TEN_CATE_E1,
+    array_drag, clift_grace_weber, shear_spin_ratio, ten_cate, HeldSphere, TEN_CATE_E1, TEN_CATE_E4,
 };
 
 /// Zick & Homsy 1982 (J. Fluid Mech. 115, 13), K = 4.292 at φ = 0.125. At d/h = 9.9 the
@@ -43,6 +43,21 @@ fn ten_cate_e1_peak_velocity_coarse() {
     );
     let last = run.history.last().unwrap();
     assert!(last.2 < 0.002 && last.1 < 0.6 * peak, "end {last:?}");
+}
+
+/// ten Cate et al. 2002, E4 (Re 32): measured u_max = 0.12224 m/s. At d/h = 12 the peak is
+/// 1.6 % low (0.8 % at d/h = 24); within 5 %, and the sphere brakes before the bottom.
+#[test]
+fn ten_cate_e4_peak_velocity_coarse() {
+    let run = ten_cate(&TEN_CATE_E4, 1, 6.0);
+    let peak = run.peak();
+    assert!(
+        (peak / TEN_CATE_E4.u_max - 1.0).abs() < 0.05,
+        "u_max = {peak} m/s against {}",
+        TEN_CATE_E4.u_max
+    );
+    let last = run.history.last().unwrap();
+    assert!(last.2 < 0.002 && last.1 < 0.9 * peak, "end {last:?}");
 }
 
 /// Clift, Grace & Weber 1978: C_d(20) = 2.715 for a sphere in an unbounded stream. Held in a

@@ -7,8 +7,8 @@
 //! with $Re = \rho U_\infty d/\mu$. The sphere is fixed in a periodic box $L \times W \times W$
 //! ($L$ along the stream); a fringe over the last $3d$ of the box relaxes the wake back to the
 //! uniform stream $U_\infty$ (`fluid::UniformStream`), and the sphere sits `upstream` diameters
-//! (4 in the verify cases) downstream of the fringe's end. The lateral periodic images confine the sphere as a square array of pitch $W$
-//! would; the box-size study in `docs/VALIDATION.md` says how wide the box must be. Units
+//! (4 in the verify cases) downstream of the fringe's end. The lateral periodic images confine
+//! the sphere as a square array of pitch $W$ would; the box-size study in `docs/VALIDATION.md` says how wide the box must be. Units
 //! $d = U_\infty = \rho = 1$, $\mu = 1/Re$; the run starts impulsively from the uniform stream
 //! and ends at $t = T\,d/U_\infty$, reporting $C_d$ averaged over the last $d/U_\infty$.
 

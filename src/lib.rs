@@ -4,6 +4,7 @@
 pub mod bench;
 pub mod cli;
 pub mod config;
+pub mod dem;
 pub mod fluid;
 pub mod grid;
 pub mod ibm;

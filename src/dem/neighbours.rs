@@ -1,0 +1,224 @@
+//! Neighbour search: a Verlet list with a skin, built from a cell list.
+//!
+//! The list holds every pair $i < j$ with $|\mathbf x_i - \mathbf x_j| < r_i + r_j + s$ (nearest
+//! periodic image), $s$ the skin. It stays valid until some sphere has moved more than $s/2$
+//! since the build; then it is rebuilt. The build bins the centres into cells at least
+//! $2r_\text{max} + s$ wide, so every listed pair lies in the same or adjacent cells, whatever
+//! the size ratio, and costs $O(N)$ for a bounded number of spheres per cell. The pairs come out
+//! sorted by $(i, j)$, independent of the thread count.
+
+use nalgebra::Vector3;
+use rayon::prelude::*;
+
+/// The box the spheres live in: its extent, and which axes wrap.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Domain {
+    pub origin: [f64; 3],
+    pub length: [f64; 3],
+    pub periodic: [bool; 3],
+}
+
+impl Domain {
+    /// The nearest periodic image of the separation `delta`.
+    pub fn minimum_image(&self, mut delta: Vector3<f64>) -> Vector3<f64> {
+        for a in 0..3 {
+            if self.periodic[a] {
+                delta[a] -= self.length[a] * (delta[a] / self.length[a]).round();
+            }
+        }
+        delta
+    }
+
+    /// `position` wrapped into the box along the periodic axes.
+    pub fn wrap(&self, mut position: Vector3<f64>) -> Vector3<f64> {
+        for a in 0..3 {
+            if self.periodic[a] {
+                position[a] =
+                    self.origin[a] + (position[a] - self.origin[a]).rem_euclid(self.length[a]);
+            }
+        }
+        position
+    }
+}
+
+/// A Verlet list of candidate contact pairs.
+#[derive(Debug, Clone)]
+pub struct NeighbourList {
+    /// $s$ [m].
+    pub skin: f64,
+    /// Candidate pairs, $i < j$, sorted.
+    pub pairs: Vec<(u32, u32)>,
+    /// Centres at the last build.
+    reference: Vec<Vector3<f64>>,
+    /// Builds so far.
+    pub builds: u64,
+}
+
+impl NeighbourList {
+    pub fn new(skin: f64) -> Self {
+        NeighbourList {
+            skin,
+            pairs: Vec::new(),
+            reference: Vec::new(),
+            builds: 0,
+        }
+    }
+
+    /// Rebuilds the list if a sphere moved more than half the skin since the last build (or the
+    /// number of spheres changed); returns whether it did.
+    pub fn update(&mut self, domain: &Domain, centres: &[Vector3<f64>], radii: &[f64]) -> bool {
+        let limit = 0.5 * self.skin;
+        let stale = self.reference.len() != centres.len()
+            || self
+                .reference
+                .par_iter()
+                .zip(centres)
+                .any(|(then, now)| domain.minimum_image(now - then).norm() > limit);
+        if stale {
+            self.build(domain, centres, radii);
+        }
+        stale
+    }
+
+    fn build(&mut self, domain: &Domain, centres: &[Vector3<f64>], radii: &[f64]) {
+        self.reference = centres.to_vec();
+        self.builds += 1;
+        let r_max = radii.iter().cloned().fold(0.0, f64::max);
+        let width = 2.0 * r_max + self.skin;
+        let counts: [usize; 3] =
+            std::array::from_fn(|a| ((domain.length[a] / width).floor() as usize).max(1));
+        let cell_of = |x: &Vector3<f64>| -> [usize; 3] {
+            std::array::from_fn(|a| {
+                let unit = (x[a] - domain.origin[a]) / domain.length[a];
+                let unit = if domain.periodic[a] {
+                    unit.rem_euclid(1.0)
+                } else {
+                    unit
+                };
+                ((unit * counts[a] as f64).floor().max(0.0) as usize).min(counts[a] - 1)
+            })
+        };
+        let index = |c: [usize; 3]| c[0] + counts[0] * (c[1] + counts[1] * c[2]);
+        // Counting sort of the spheres by cell.
+        let total = counts.iter().product::<usize>();
+        let cells: Vec<usize> = centres.iter().map(|x| index(cell_of(x))).collect();
+        let mut start = vec![0usize; total + 1];
+        for &c in &cells {
+            start[c + 1] += 1;
+        }
+        for c in 0..total {
+            start[c + 1] += start[c];
+        }
+        let mut members = vec![0u32; centres.len()];
+        let mut fill = start.clone();
+        for (i, &c) in cells.iter().enumerate() {
+            members[fill[c]] = i as u32;
+            fill[c] += 1;
+        }
+        // The distinct neighbouring cells along each axis (fewer than three cells along a
+        // periodic axis would otherwise visit one twice).
+        let around = |a: usize, c: usize| -> Vec<usize> {
+            let n = counts[a] as i64;
+            let mut out: Vec<usize> = (-1i64..=1)
+                .filter_map(|o| {
+                    let k = c as i64 + o;
+                    if domain.periodic[a] {
+                        Some(k.rem_euclid(n) as usize)
+                    } else {
+                        (0..n).contains(&k).then_some(k as usize)
+                    }
+                })
+                .collect();
+            out.sort_unstable();
+            out.dedup();
+            out
+        };
+        let skin = self.skin;
+        self.pairs = (0..centres.len())
+            .into_par_iter()
+            .flat_map_iter(|i| {
+                let c = cell_of(&centres[i]);
+                let mut found: Vec<(u32, u32)> = Vec::new();
+                for &cz in &around(2, c[2]) {
+                    for &cy in &around(1, c[1]) {
+                        for &cx in &around(0, c[0]) {
+                            let cell = index([cx, cy, cz]);
+                            for &j in &members[start[cell]..start[cell + 1]] {
+                                let j_index = j as usize;
+                                if j_index <= i {
+                                    continue;
+                                }
+                                let d = domain.minimum_image(centres[i] - centres[j_index]);
+                                if d.norm() < radii[i] + radii[j_index] + skin {
+                                    found.push((i as u32, j));
+                                }
+                            }
+                        }
+                    }
+                }
+                found.sort_unstable();
+                found
+            })
+            .collect();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand_chacha::rand_core::{RngCore, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    fn brute_force(domain: &Domain, x: &[Vector3<f64>], r: &[f64], skin: f64) -> Vec<(u32, u32)> {
+        let mut pairs = Vec::new();
+        for i in 0..x.len() {
+            for j in i + 1..x.len() {
+                if domain.minimum_image(x[i] - x[j]).norm() < r[i] + r[j] + skin {
+                    pairs.push((i as u32, j as u32));
+                }
+            }
+        }
+        pairs
+    }
+
+    #[test]
+    fn the_cell_list_finds_every_pair_of_a_bidisperse_periodic_cloud_with_size_ratio_4() {
+        let domain = Domain {
+            origin: [-1.0, 0.0, 0.0],
+            length: [10.0, 6.0, 2.5],
+            periodic: [true, true, false],
+        };
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let mut uniform = || (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+        let n = 600;
+        // Some centres lie outside the box along the periodic axes, as between wraps.
+        let x: Vec<Vector3<f64>> = (0..n)
+            .map(|_| Vector3::new(-1.5 + 11.0 * uniform(), 6.0 * uniform(), 2.5 * uniform()))
+            .collect();
+        let r: Vec<f64> = (0..n).map(|i| if i % 5 == 0 { 0.4 } else { 0.1 }).collect();
+        let mut list = NeighbourList::new(0.05);
+        assert!(list.update(&domain, &x, &r));
+        let expected = brute_force(&domain, &x, &r, 0.05);
+        assert!(expected.len() > 100);
+        assert_eq!(list.pairs, expected);
+        // A small move keeps the list; a move past half the skin rebuilds it.
+        let mut moved = x.clone();
+        moved[3].x += 0.02;
+        assert!(!list.update(&domain, &moved, &r));
+        moved[3].x += 0.01;
+        assert!(list.update(&domain, &moved, &r));
+    }
+
+    #[test]
+    fn two_cells_along_a_periodic_axis_list_each_pair_once() {
+        let domain = Domain {
+            origin: [0.0; 3],
+            length: [1.0, 1.0, 1.0],
+            periodic: [true; 3],
+        };
+        let x = vec![Vector3::new(0.05, 0.5, 0.5), Vector3::new(0.95, 0.5, 0.5)];
+        let mut list = NeighbourList::new(0.01);
+        list.update(&domain, &x, &[0.2, 0.2]);
+        assert_eq!(list.pairs, vec![(0, 1)]);
+    }
+}

@@ -1,0 +1,365 @@
+//! The discrete element method for the spheres of a run: contact loads from the Hertz–Mindlin
+//! law, and the motion they drive, integrated with its own step.
+//!
+//! Motion is velocity Verlet (kick–drift–kick) under the contact load $\mathbf F_c$, a load
+//! $\mathbf F_e$ held fixed over the step (the hydrodynamic force of the fluid step, frozen over
+//! its sub-steps, or nothing) and gravity:
+//!
+//! $$\mathbf U^{k+1/2} = \mathbf U^k + \tfrac{\Delta t}2\Big(\frac{\mathbf F_c^k + \mathbf F_e}m
+//!   + \mathbf g\Big),\quad \mathbf X^{k+1} = \mathbf X^k + \Delta t\,\mathbf U^{k+1/2},\quad
+//!   \mathbf U^{k+1} = \mathbf U^{k+1/2} + \tfrac{\Delta t}2\Big(\frac{\mathbf F_c^{k+1} +
+//!   \mathbf F_e}m + \mathbf g\Big),$$
+//!
+//! likewise $\boldsymbol\Omega$ with the torques and $J = md^2/10$, the orientation turned by
+//! $\Delta t\,\boldsymbol\Omega^{k+1/2}$; $\mathbf F_c^{k+1}$ is evaluated at $\mathbf X^{k+1}$
+//! with the half-step velocities (as LIGGGHTS' `fix nve/sphere`). Fixed spheres stay put and
+//! prescribed ones move at their velocity; both push on the others.
+//!
+//! **The step.** $\Delta t_\text{DEM} = t_{c,\min}/N_c$, $t_{c,\min}$ the shortest Hertz contact
+//! time (`material`) over the pairs of materials present (each with its smallest sphere) and
+//! their walls, at the reference impact speed $v_0$ of the settings, and $N_c$ sub-steps per
+//! collision (default 20). $t_c \propto v_0^{-1/5}$, so a generous $v_0$ costs little.
+//!
+//! Contact loads are summed in the sorted pair order and then wall by wall, so a run gives the
+//! same result on any number of threads.
+
+use super::hertz_mindlin::{contact_force, normal_energy, Touch};
+use super::material::{Material, PairConstants};
+use super::neighbours::{Domain, NeighbourList};
+use super::walls::Wall;
+use crate::particles::{HydrodynamicLoad, Motion, Particle};
+use nalgebra::{UnitQuaternion, Vector3};
+use rayon::prelude::*;
+
+/// Default sub-steps per Hertz contact time.
+pub const DEFAULT_STEPS_PER_COLLISION: f64 = 20.0;
+
+/// How the contacts are integrated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DemSettings {
+    /// $N_c$, sub-steps per shortest contact time.
+    pub steps_per_collision: f64,
+    /// $v_0$, the normal impact speed the contact time is taken at [m/s].
+    pub impact_velocity: f64,
+    /// Verlet-list skin [m].
+    pub skin: f64,
+}
+
+/// The contact force and torque on one sphere.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ContactLoad {
+    pub force: Vector3<f64>,
+    pub torque: Vector3<f64>,
+}
+
+/// Mechanical energy of the spheres [J].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Energy {
+    /// Translational and rotational.
+    pub kinetic: f64,
+    /// In the normal Hertz springs.
+    pub elastic: f64,
+    /// $-\sum m\,\mathbf g\cdot\mathbf X$.
+    pub gravitational: f64,
+}
+
+impl Energy {
+    pub fn total(&self) -> f64 {
+        self.kinetic + self.elastic + self.gravitational
+    }
+}
+
+/// The contact model of a run and its state between steps.
+#[derive(Debug, Clone)]
+pub struct Dem {
+    pub settings: DemSettings,
+    pub materials: Vec<Material>,
+    /// Material of each sphere.
+    pub material_of: Vec<usize>,
+    pub walls: Vec<Wall>,
+    pub domain: Domain,
+    neighbours: NeighbourList,
+    /// Tangential springs of the touching pairs, sorted by pair.
+    pair_springs: Vec<((u32, u32), Vector3<f64>)>,
+    /// Tangential spring of each sphere on each wall (zero when apart).
+    wall_springs: Vec<Vector3<f64>>,
+    /// $\mathbf F_c$ at the current positions, once evaluated.
+    loads: Option<Vec<ContactLoad>>,
+}
+
+/// A touching pair's result.
+struct PairResult {
+    pair: (u32, u32),
+    spring: Vector3<f64>,
+    force: Vector3<f64>,
+    torque_i: Vector3<f64>,
+    torque_j: Vector3<f64>,
+}
+
+fn inertia(p: &Particle) -> (f64, f64) {
+    (p.mass(), p.moment_of_inertia())
+}
+
+impl Dem {
+    pub fn new(
+        settings: DemSettings,
+        materials: Vec<Material>,
+        material_of: Vec<usize>,
+        walls: Vec<Wall>,
+        domain: Domain,
+    ) -> Self {
+        let count = material_of.len() * walls.len();
+        Dem {
+            neighbours: NeighbourList::new(settings.skin),
+            settings,
+            materials,
+            material_of,
+            walls,
+            domain,
+            pair_springs: Vec::new(),
+            wall_springs: vec![Vector3::zeros(); count],
+            loads: None,
+        }
+    }
+
+    /// Neighbour-list builds so far.
+    pub fn neighbour_builds(&self) -> u64 {
+        self.neighbours.builds
+    }
+
+    /// Pairs in contact after the last load evaluation.
+    pub fn contact_count(&self) -> usize {
+        self.pair_springs.len()
+    }
+
+    fn pair_constants(&self, particles: &[Particle], i: usize, j: usize) -> PairConstants {
+        let (a, b) = (&particles[i], &particles[j]);
+        PairConstants::spheres(
+            (a.radius(), a.mass(), &self.materials[self.material_of[i]]),
+            (b.radius(), b.mass(), &self.materials[self.material_of[j]]),
+        )
+    }
+
+    fn wall_constants(&self, p: &Particle, i: usize, wall: &Wall) -> PairConstants {
+        PairConstants::wall(
+            (p.radius(), p.mass(), &self.materials[self.material_of[i]]),
+            &self.materials[wall.material],
+            wall.curvature(),
+        )
+    }
+
+    /// $\Delta t_\text{DEM}$ for `particles` (see the module doc) [s].
+    pub fn time_step(&self, particles: &[Particle]) -> f64 {
+        // The smallest sphere of each material present (t_c grows with the size).
+        let mut smallest: Vec<Option<usize>> = vec![None; self.materials.len()];
+        for (i, p) in particles.iter().enumerate() {
+            let slot = &mut smallest[self.material_of[i]];
+            if slot.map_or(true, |k| p.mass() < particles[k].mass()) {
+                *slot = Some(i);
+            }
+        }
+        let present: Vec<usize> = smallest.iter().flatten().copied().collect();
+        let v0 = self.settings.impact_velocity;
+        let mut shortest = f64::INFINITY;
+        for (n, &i) in present.iter().enumerate() {
+            for &j in &present[n..] {
+                shortest = shortest.min(self.pair_constants(particles, i, j).contact_time(v0));
+            }
+            for wall in &self.walls {
+                let pair = self.wall_constants(&particles[i], i, wall);
+                shortest = shortest.min(pair.contact_time(v0));
+            }
+        }
+        shortest / self.settings.steps_per_collision
+    }
+
+    /// Evaluates $\mathbf F_c$ at the current state, advancing the tangential springs by `dt`.
+    fn evaluate(&mut self, particles: &[Particle], dt: f64) -> Vec<ContactLoad> {
+        let centres: Vec<Vector3<f64>> = particles.iter().map(|p| p.position).collect();
+        let radii: Vec<f64> = particles.iter().map(Particle::radius).collect();
+        self.neighbours.update(&self.domain, &centres, &radii);
+        let this = &*self;
+        let results: Vec<PairResult> = self
+            .neighbours
+            .pairs
+            .par_iter()
+            .filter_map(|&(i, j)| {
+                let (a, b) = (&particles[i as usize], &particles[j as usize]);
+                let d = this.domain.minimum_image(a.position - b.position);
+                let distance = d.norm();
+                let overlap = a.radius() + b.radius() - distance;
+                if overlap <= 0.0 {
+                    return None;
+                }
+                let n = d / distance;
+                let (lever_i, lever_j) = (
+                    -n * (a.radius() - 0.5 * overlap),
+                    n * (b.radius() - 0.5 * overlap),
+                );
+                let touch = Touch {
+                    overlap,
+                    normal: n,
+                    relative_velocity: (a.velocity + a.angular_velocity.cross(&lever_i))
+                        - (b.velocity + b.angular_velocity.cross(&lever_j)),
+                    relative_spin: a.angular_velocity - b.angular_velocity,
+                };
+                let mut spring = this
+                    .pair_springs
+                    .binary_search_by_key(&(i, j), |s| s.0)
+                    .map_or(Vector3::zeros(), |k| this.pair_springs[k].1);
+                let pair = this.pair_constants(particles, i as usize, j as usize);
+                let f = contact_force(&pair, &touch, &mut spring, dt);
+                Some(PairResult {
+                    pair: (i, j),
+                    spring,
+                    force: f.force,
+                    torque_i: lever_i.cross(&f.tangential) + f.rolling_torque,
+                    torque_j: lever_j.cross(&(-f.tangential)) - f.rolling_torque,
+                })
+            })
+            .collect();
+        let mut loads: Vec<ContactLoad> = self.wall_loads(particles, dt);
+        self.pair_springs.clear();
+        for r in results {
+            let (i, j) = (r.pair.0 as usize, r.pair.1 as usize);
+            loads[i].force += r.force;
+            loads[i].torque += r.torque_i;
+            loads[j].force -= r.force;
+            loads[j].torque += r.torque_j;
+            self.pair_springs.push((r.pair, r.spring));
+        }
+        loads
+    }
+
+    /// The wall part of $\mathbf F_c$, sphere by sphere.
+    fn wall_loads(&mut self, particles: &[Particle], dt: f64) -> Vec<ContactLoad> {
+        let walls = self.walls.len();
+        if walls == 0 {
+            return vec![ContactLoad::default(); particles.len()];
+        }
+        let mut springs = std::mem::take(&mut self.wall_springs);
+        let this = &*self;
+        let loads = springs
+            .par_chunks_mut(walls)
+            .zip(particles.par_iter())
+            .enumerate()
+            .map(|(i, (springs, p))| {
+                let mut load = ContactLoad::default();
+                for (wall, spring) in this.walls.iter().zip(springs.iter_mut()) {
+                    let at = wall.locate(&p.position);
+                    let overlap = p.radius() - at.distance;
+                    if overlap <= 0.0 {
+                        *spring = Vector3::zeros();
+                        continue;
+                    }
+                    let lever = -at.normal * at.distance;
+                    let touch = Touch {
+                        overlap,
+                        normal: at.normal,
+                        relative_velocity: p.velocity + p.angular_velocity.cross(&lever)
+                            - wall.velocity,
+                        relative_spin: p.angular_velocity,
+                    };
+                    let pair = this.wall_constants(p, i, wall);
+                    let f = contact_force(&pair, &touch, spring, dt);
+                    load.force += f.force;
+                    load.torque += lever.cross(&f.tangential) + f.rolling_torque;
+                }
+                load
+            })
+            .collect();
+        self.wall_springs = springs;
+        loads
+    }
+
+    /// One velocity-Verlet step of `dt` under the contacts, the frozen `external` loads (one per
+    /// sphere) and gravity `g`.
+    pub fn step(
+        &mut self,
+        particles: &mut [Particle],
+        external: &[HydrodynamicLoad],
+        g: Vector3<f64>,
+        dt: f64,
+    ) {
+        let loads = match self.loads.take() {
+            Some(loads) => loads,
+            None => self.evaluate(particles, 0.0),
+        };
+        kick(particles, &loads, external, g, 0.5 * dt);
+        let domain = self.domain;
+        particles.par_iter_mut().for_each(|p| {
+            if p.motion == Motion::Fixed {
+                return;
+            }
+            p.position = domain.wrap(p.position + dt * p.velocity);
+            p.orientation =
+                UnitQuaternion::from_scaled_axis(dt * p.angular_velocity) * p.orientation;
+        });
+        let loads = self.evaluate(particles, dt);
+        kick(particles, &loads, external, g, 0.5 * dt);
+        self.loads = Some(loads);
+    }
+
+    /// The current contact loads (evaluated now if no step has been taken).
+    pub fn contact_loads(&mut self, particles: &[Particle]) -> &[ContactLoad] {
+        if self.loads.is_none() {
+            self.loads = Some(self.evaluate(particles, 0.0));
+        }
+        self.loads.as_deref().expect("just evaluated")
+    }
+
+    /// Kinetic, elastic and gravitational energy of `particles` under gravity `g`.
+    pub fn energy(&self, particles: &[Particle], g: Vector3<f64>) -> Energy {
+        let mut energy = Energy::default();
+        for p in particles {
+            let (m, j) = inertia(p);
+            energy.kinetic +=
+                0.5 * m * p.velocity.norm_squared() + 0.5 * j * p.angular_velocity.norm_squared();
+            energy.gravitational -= m * g.dot(&p.position);
+        }
+        for &(i, j) in &self.neighbours.pairs {
+            let (a, b) = (&particles[i as usize], &particles[j as usize]);
+            let overlap =
+                a.radius() + b.radius() - self.domain.minimum_image(a.position - b.position).norm();
+            if overlap > 0.0 {
+                let pair = self.pair_constants(particles, i as usize, j as usize);
+                energy.elastic += normal_energy(&pair, overlap);
+            }
+        }
+        for (i, p) in particles.iter().enumerate() {
+            for wall in &self.walls {
+                let overlap = p.radius() - wall.locate(&p.position).distance;
+                if overlap > 0.0 {
+                    energy.elastic += normal_energy(&self.wall_constants(p, i, wall), overlap);
+                }
+            }
+        }
+        energy
+    }
+}
+
+/// $\mathbf U \mathrel{+}= \tau(\mathbf F/m + \mathbf g)$, $\boldsymbol\Omega \mathrel{+}=
+/// \tau\mathbf T/J$ for the free spheres.
+fn kick(
+    particles: &mut [Particle],
+    contact: &[ContactLoad],
+    external: &[HydrodynamicLoad],
+    g: Vector3<f64>,
+    tau: f64,
+) {
+    particles
+        .par_iter_mut()
+        .zip(contact.par_iter())
+        .enumerate()
+        .for_each(|(i, (p, c))| {
+            if p.motion != Motion::Free {
+                return;
+            }
+            let (m, j) = inertia(p);
+            let (force, torque) = external.get(i).map_or((c.force, c.torque), |e| {
+                (c.force + e.force, c.torque + e.torque)
+            });
+            p.velocity += tau * (force / m + g);
+            p.angular_velocity += tau * torque / j;
+        });
+}

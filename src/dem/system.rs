@@ -5,10 +5,10 @@
 //! $\mathbf F_e$ held fixed over the step (the hydrodynamic force of the fluid step, frozen over
 //! its sub-steps, or nothing) and gravity:
 //!
-//! $$\mathbf U^{k+1/2} = \mathbf U^k + \tfrac{\Delta t}2\Big(\frac{\mathbf F_c^k + \mathbf F_e}m
-//!   + \mathbf g\Big),\quad \mathbf X^{k+1} = \mathbf X^k + \Delta t\,\mathbf U^{k+1/2},\quad
-//!   \mathbf U^{k+1} = \mathbf U^{k+1/2} + \tfrac{\Delta t}2\Big(\frac{\mathbf F_c^{k+1} +
-//!   \mathbf F_e}m + \mathbf g\Big),$$
+//! $$\mathbf U^{k+1/2} = \mathbf U^k + \tfrac{\Delta t}2\,\mathbf a^k,\quad
+//!   \mathbf X^{k+1} = \mathbf X^k + \Delta t\,\mathbf U^{k+1/2},\quad
+//!   \mathbf U^{k+1} = \mathbf U^{k+1/2} + \tfrac{\Delta t}2\,\mathbf a^{k+1},\qquad
+//!   \mathbf a^k = (\mathbf F_c^k + \mathbf F_e)/m + \mathbf g,$$
 //!
 //! likewise $\boldsymbol\Omega$ with the torques and $J = md^2/10$, the orientation turned by
 //! $\Delta t\,\boldsymbol\Omega^{k+1/2}$; $\mathbf F_c^{k+1}$ is evaluated at $\mathbf X^{k+1}$

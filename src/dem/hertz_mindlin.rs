@@ -22,7 +22,9 @@
 //!   overlap returns to zero.
 //! - **Tangential spring.** $\boldsymbol\xi$ is the accumulated tangential displacement, kept per
 //!   contact. Each step it is first turned into the current tangent plane (its normal component
-//!   removed, its length kept), then $\boldsymbol\xi \mathrel{+}= \mathbf v_t\,\Delta t$.
+//!   removed, its length kept), then the tangential part of the step's relative surface
+//!   displacement is added (with velocity Verlet, $\mathbf v_t^{k+1/2}\Delta t$, while the
+//!   dampers see the velocity at the time of the force, `system`).
 //! - **Sliding.** When the trial $|\mathbf F_t|$ exceeds the Coulomb limit, $\mathbf F_t$ is
 //!   scaled down to it and the spring is reset so that spring and damper together give the
 //!   capped force, $\boldsymbol\xi = -(\mathbf F_t + \gamma_t\mathbf v_t)/S_t$ (so sliding
@@ -47,8 +49,11 @@ pub struct Touch {
     pub overlap: f64,
     /// $\mathbf n$, unit, from $j$ towards $i$.
     pub normal: Vector3<f64>,
-    /// Velocity of $i$'s surface relative to $j$'s at the contact point [m/s].
+    /// Velocity of $i$'s surface relative to $j$'s at the contact point, at the time of the
+    /// force (it sets the damping) [m/s].
     pub relative_velocity: Vector3<f64>,
+    /// Relative surface displacement over the step, whose tangential part loads the spring [m].
+    pub displacement: Vector3<f64>,
     /// $\boldsymbol\omega_i - \boldsymbol\omega_j$ [rad/s].
     pub relative_spin: Vector3<f64>,
 }
@@ -79,13 +84,8 @@ pub fn rotate_into_plane(xi: &Vector3<f64>, normal: &Vector3<f64>) -> Vector3<f6
     }
 }
 
-/// The contact force of `touch` for `pair`, updating the tangential spring `xi` over `dt`.
-pub fn contact_force(
-    pair: &PairConstants,
-    touch: &Touch,
-    xi: &mut Vector3<f64>,
-    dt: f64,
-) -> ContactForce {
+/// The contact force of `touch` for `pair`, updating the tangential spring `xi`.
+pub fn contact_force(pair: &PairConstants, touch: &Touch, xi: &mut Vector3<f64>) -> ContactForce {
     let n = touch.normal;
     let delta = touch.overlap;
     let root = (pair.radius * delta).sqrt();
@@ -96,7 +96,8 @@ pub fn contact_force(
     let v_t = touch.relative_velocity - n * v_n;
     let normal_magnitude = 4.0 / 3.0 * pair.young * root * delta - gamma_n * v_n;
 
-    *xi = rotate_into_plane(xi, &n) + v_t * dt;
+    let slip = touch.displacement - n * touch.displacement.dot(&n);
+    *xi = rotate_into_plane(xi, &n) + slip;
     let mut tangential = -s_t * *xi - gamma_t * v_t;
     let limit = pair.friction * normal_magnitude.max(0.0);
     let trial = tangential.norm();
@@ -144,6 +145,7 @@ mod tests {
             overlap,
             normal: Vector3::z(),
             relative_velocity: velocity,
+            displacement: velocity * 1e-6,
             relative_spin: Vector3::zeros(),
         }
     }
@@ -152,7 +154,7 @@ mod tests {
     fn an_elastic_contact_at_rest_pushes_with_the_hertz_force_along_the_normal() {
         let p = pair(1.0, 0.5);
         let mut xi = Vector3::zeros();
-        let f = contact_force(&p, &touch(1e-6, Vector3::zeros()), &mut xi, 1e-6);
+        let f = contact_force(&p, &touch(1e-6, Vector3::zeros()), &mut xi);
         let hertz = 4.0 / 3.0 * p.young * p.radius.sqrt() * 1e-9;
         assert!((f.force.z / hertz - 1.0).abs() < 1e-14);
         assert_eq!((f.force.x, f.force.y), (0.0, 0.0));
@@ -162,8 +164,8 @@ mod tests {
     fn damping_resists_the_normal_approach_and_vanishes_for_elastic_contacts() {
         let approaching = touch(1e-6, Vector3::new(0.0, 0.0, -0.1));
         let mut xi = Vector3::zeros();
-        let elastic = contact_force(&pair(1.0, 0.0), &approaching, &mut xi, 1e-6);
-        let damped = contact_force(&pair(0.5, 0.0), &approaching, &mut xi, 1e-6);
+        let elastic = contact_force(&pair(1.0, 0.0), &approaching, &mut xi);
+        let damped = contact_force(&pair(0.5, 0.0), &approaching, &mut xi);
         assert!(damped.force.z > elastic.force.z);
         let p = pair(0.5, 0.0);
         let s_n = 2.0 * p.young * (p.radius * 1e-6).sqrt();
@@ -175,7 +177,7 @@ mod tests {
     fn sliding_caps_the_tangential_force_at_coulomb_and_resets_the_spring() {
         let p = pair(0.9, 0.3);
         let mut xi = Vector3::new(1e-3, 0.0, 0.0);
-        let f = contact_force(&p, &touch(1e-6, Vector3::new(0.5, 0.0, 0.0)), &mut xi, 1e-6);
+        let f = contact_force(&p, &touch(1e-6, Vector3::new(0.5, 0.0, 0.0)), &mut xi);
         let normal = f.force.z;
         assert!((f.tangential.norm() / (0.3 * normal) - 1.0).abs() < 1e-12);
         assert!(f.tangential.x < 0.0, "friction opposes the sliding");

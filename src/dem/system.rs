@@ -96,6 +96,27 @@ struct PairResult {
     torque_j: Vector3<f64>,
 }
 
+/// A sphere's velocity and spin.
+#[derive(Debug, Clone, Copy)]
+struct Velocities {
+    linear: Vector3<f64>,
+    angular: Vector3<f64>,
+}
+
+impl Velocities {
+    fn of(p: &Particle) -> Self {
+        Velocities {
+            linear: p.velocity,
+            angular: p.angular_velocity,
+        }
+    }
+
+    /// The velocity of the surface point at `lever` from the centre.
+    fn at(&self, lever: &Vector3<f64>) -> Vector3<f64> {
+        self.linear + self.angular.cross(lever)
+    }
+}
+
 fn inertia(p: &Particle) -> (f64, f64) {
     (p.mass(), p.moment_of_inertia())
 }
@@ -173,8 +194,15 @@ impl Dem {
         shortest / self.settings.steps_per_collision
     }
 
-    /// Evaluates $\mathbf F_c$ at the current state, advancing the tangential springs by `dt`.
-    fn evaluate(&mut self, particles: &[Particle], dt: f64) -> Vec<ContactLoad> {
+    /// Evaluates $\mathbf F_c$ at the current positions, the dampers at the `damping`
+    /// velocities, and advances the tangential springs by the displacement over `dt` at the
+    /// spheres' current velocities.
+    fn evaluate(
+        &mut self,
+        particles: &[Particle],
+        damping: &[Velocities],
+        dt: f64,
+    ) -> Vec<ContactLoad> {
         let centres: Vec<Vector3<f64>> = particles.iter().map(|p| p.position).collect();
         let radii: Vec<f64> = particles.iter().map(Particle::radius).collect();
         self.neighbours.update(&self.domain, &centres, &radii);
@@ -196,19 +224,21 @@ impl Dem {
                     -n * (a.radius() - 0.5 * overlap),
                     n * (b.radius() - 0.5 * overlap),
                 );
+                let (da, db) = (&damping[i as usize], &damping[j as usize]);
                 let touch = Touch {
                     overlap,
                     normal: n,
-                    relative_velocity: (a.velocity + a.angular_velocity.cross(&lever_i))
-                        - (b.velocity + b.angular_velocity.cross(&lever_j)),
-                    relative_spin: a.angular_velocity - b.angular_velocity,
+                    relative_velocity: da.at(&lever_i) - db.at(&lever_j),
+                    displacement: dt
+                        * (Velocities::of(a).at(&lever_i) - Velocities::of(b).at(&lever_j)),
+                    relative_spin: da.angular - db.angular,
                 };
                 let mut spring = this
                     .pair_springs
                     .binary_search_by_key(&(i, j), |s| s.0)
                     .map_or(Vector3::zeros(), |k| this.pair_springs[k].1);
                 let pair = this.pair_constants(particles, i as usize, j as usize);
-                let f = contact_force(&pair, &touch, &mut spring, dt);
+                let f = contact_force(&pair, &touch, &mut spring);
                 Some(PairResult {
                     pair: (i, j),
                     spring,
@@ -218,7 +248,7 @@ impl Dem {
                 })
             })
             .collect();
-        let mut loads: Vec<ContactLoad> = self.wall_loads(particles, dt);
+        let mut loads: Vec<ContactLoad> = self.wall_loads(particles, damping, dt);
         self.pair_springs.clear();
         for r in results {
             let (i, j) = (r.pair.0 as usize, r.pair.1 as usize);
@@ -232,7 +262,12 @@ impl Dem {
     }
 
     /// The wall part of $\mathbf F_c$, sphere by sphere.
-    fn wall_loads(&mut self, particles: &[Particle], dt: f64) -> Vec<ContactLoad> {
+    fn wall_loads(
+        &mut self,
+        particles: &[Particle],
+        damping: &[Velocities],
+        dt: f64,
+    ) -> Vec<ContactLoad> {
         let walls = self.walls.len();
         if walls == 0 {
             return vec![ContactLoad::default(); particles.len()];
@@ -241,9 +276,9 @@ impl Dem {
         let this = &*self;
         let loads = springs
             .par_chunks_mut(walls)
-            .zip(particles.par_iter())
+            .zip(particles.par_iter().zip(damping))
             .enumerate()
-            .map(|(i, (springs, p))| {
+            .map(|(i, (springs, (p, damp)))| {
                 let mut load = ContactLoad::default();
                 for (wall, spring) in this.walls.iter().zip(springs.iter_mut()) {
                     let at = wall.locate(&p.position);
@@ -256,12 +291,12 @@ impl Dem {
                     let touch = Touch {
                         overlap,
                         normal: at.normal,
-                        relative_velocity: p.velocity + p.angular_velocity.cross(&lever)
-                            - wall.velocity,
-                        relative_spin: p.angular_velocity,
+                        relative_velocity: damp.at(&lever) - wall.velocity,
+                        displacement: dt * (Velocities::of(p).at(&lever) - wall.velocity),
+                        relative_spin: damp.angular,
                     };
                     let pair = this.wall_constants(p, i, wall);
-                    let f = contact_force(&pair, &touch, spring, dt);
+                    let f = contact_force(&pair, &touch, spring);
                     load.force += f.force;
                     load.torque += lever.cross(&f.tangential) + f.rolling_torque;
                 }
@@ -283,7 +318,7 @@ impl Dem {
     ) {
         let loads = match self.loads.take() {
             Some(loads) => loads,
-            None => self.evaluate(particles, 0.0),
+            None => self.evaluate_now(particles),
         };
         kick(particles, &loads, external, g, 0.5 * dt);
         let domain = self.domain;
@@ -295,15 +330,25 @@ impl Dem {
             p.orientation =
                 UnitQuaternion::from_scaled_axis(dt * p.angular_velocity) * p.orientation;
         });
-        let loads = self.evaluate(particles, dt);
+        // The dampers see the end-of-step velocities, predicted with the old accelerations:
+        // with the half-step ones the dissipation would be only first order in Δt.
+        let mut predicted: Vec<Particle> = particles.to_vec();
+        kick(&mut predicted, &loads, external, g, 0.5 * dt);
+        let damping: Vec<Velocities> = predicted.iter().map(Velocities::of).collect();
+        let loads = self.evaluate(particles, &damping, dt);
         kick(particles, &loads, external, g, 0.5 * dt);
         self.loads = Some(loads);
+    }
+
+    fn evaluate_now(&mut self, particles: &[Particle]) -> Vec<ContactLoad> {
+        let now: Vec<Velocities> = particles.iter().map(Velocities::of).collect();
+        self.evaluate(particles, &now, 0.0)
     }
 
     /// The current contact loads (evaluated now if no step has been taken).
     pub fn contact_loads(&mut self, particles: &[Particle]) -> &[ContactLoad] {
         if self.loads.is_none() {
-            self.loads = Some(self.evaluate(particles, 0.0));
+            self.loads = Some(self.evaluate_now(particles));
         }
         self.loads.as_deref().expect("just evaluated")
     }

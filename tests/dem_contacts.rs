@@ -147,3 +147,112 @@ fn an_elastic_impact_lasts_the_hertz_contact_time() {
         }
     }
 }
+
+/// A sphere launched sliding on a plane with friction ends rolling without slip at (5/7) v0
+/// (friction takes 2/7 of its momentum while its spin grows to v/R).
+#[test]
+fn a_sliding_sphere_ends_rolling_at_five_sevenths_of_its_speed() {
+    let g = Vector3::new(0.0, 0.0, -9.81);
+    let (v0, friction) = (0.1, 0.5);
+    let m = material(0.5, friction);
+    let mass = DENSITY * std::f64::consts::PI * (2.0 * RADIUS).powi(3) / 6.0;
+    let pair = PairConstants::wall((RADIUS, mass, &m), &m, 0.0);
+    // Resting on its static overlap, (4/3) E* sqrt(R*) δ^(3/2) = m g.
+    let rest = (mass * 9.81 / (4.0 / 3.0 * pair.young * RADIUS.sqrt())).powf(2.0 / 3.0);
+    let start = Vector3::new(2e-3, 5e-3, RADIUS - rest);
+    let mut particles = vec![sphere(start, Vector3::new(v0, 0.0, 0.0))];
+    let settings = DemSettings {
+        steps_per_collision: 50.0,
+        impact_velocity: v0,
+        skin: 0.2 * RADIUS,
+    };
+    let mut dem = Dem::new(settings, vec![m], vec![0], vec![floor()], open_box(1e-2));
+    let dt = dem.time_step(&particles);
+    let sliding_time = 2.0 * v0 / (7.0 * friction * 9.81);
+    let steps = (3.0 * sliding_time / dt) as usize;
+    for _ in 0..steps {
+        dem.step(&mut particles, &[], g, dt);
+    }
+    // Rigid rolling is v = (5/7) v0 about the lever R; the static overlap (δ/R = 3.7e-4 here)
+    // shortens the lever to s = R − δ, which conservation of the angular momentum about the
+    // contact point turns into v = v0 / (1 + (2/5)(R/s)²) with spin v/s.
+    let p = &particles[0];
+    let lever = p.position.z;
+    let expected = v0 / (1.0 + 0.4 * (RADIUS / lever).powi(2));
+    assert!((expected / (5.0 / 7.0 * v0) - 1.0).abs() < 5e-4);
+    assert!(
+        (p.velocity.x / expected - 1.0).abs() < 1e-5,
+        "{} against {expected}",
+        p.velocity.x
+    );
+    let slip = p.velocity.x - p.angular_velocity.y * lever;
+    assert!(slip.abs() < 1e-5 * v0, "slip {slip}");
+}
+
+/// With e = 1 and no friction, contacts conserve energy: 1000 spheres bouncing in a closed box
+/// (φ = 0.30, speeds up to 0.35 m/s) for 10⁵ steps keep their kinetic plus elastic energy to
+/// 1e-4. Velocity Verlet conserves it between contacts; each contact's partial first and last
+/// steps add a small error of either sign, so the total wanders: at 50 sub-steps per contact
+/// time the worst of the 100 checks is 3.4e-5 (measured), at 20 it is 2.3e-4.
+#[test]
+fn an_elastic_frictionless_box_of_1000_spheres_conserves_energy_over_1e5_steps() {
+    let side = 10;
+    let spacing = 2.4 * RADIUS;
+    let size = side as f64 * spacing;
+    let mut state = 0x2545_f491_4f6c_dd1du64;
+    let mut uniform = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    };
+    let mut particles = Vec::new();
+    for k in 0..side {
+        for j in 0..side {
+            for i in 0..side {
+                let at = Vector3::new(i as f64 + 0.5, j as f64 + 0.5, k as f64 + 0.5) * spacing;
+                let v = Vector3::new(uniform(), uniform(), uniform()) * 0.4;
+                particles.push(sphere(at, v));
+            }
+        }
+    }
+    let plane = |axis: usize, side: f64| {
+        let mut normal = Vector3::zeros();
+        normal[axis] = if side == 0.0 { 1.0 } else { -1.0 };
+        let mut point = Vector3::zeros();
+        point[axis] = side;
+        Wall {
+            shape: WallShape::Plane { point, normal },
+            velocity: Vector3::zeros(),
+            material: 0,
+        }
+    };
+    let walls = (0..3)
+        .flat_map(|a| [plane(a, 0.0), plane(a, size)])
+        .collect();
+    let settings = DemSettings {
+        steps_per_collision: 50.0,
+        impact_velocity: 0.5,
+        skin: 0.2 * RADIUS,
+    };
+    let mut dem = Dem::new(
+        settings,
+        vec![material(1.0, 0.0)],
+        vec![0; particles.len()],
+        walls,
+        open_box(size),
+    );
+    let dt = dem.time_step(&particles);
+    let g = Vector3::zeros();
+    dem.contact_loads(&particles);
+    let start = dem.energy(&particles, g).total();
+    let mut worst = 0.0f64;
+    for step in 1..=100_000 {
+        dem.step(&mut particles, &[], g, dt);
+        if step % 1000 == 0 {
+            let drift = (dem.energy(&particles, g).total() / start - 1.0).abs();
+            worst = worst.max(drift);
+        }
+    }
+    assert!(worst < 1e-4, "energy drift {worst}");
+}

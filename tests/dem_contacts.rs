@@ -74,9 +74,9 @@ fn impact(restitution: f64, speed: f64, steps_per_collision: f64, on_wall: bool)
     let mut dem = Dem::new(
         settings,
         vec![material(restitution, 0.0)],
-        vec![0; count],
         walls,
         open_box(1e-2),
+        count,
     );
     let dt = dem.time_step(&particles);
     let overlapping = |p: &[Particle]| {
@@ -166,7 +166,7 @@ fn a_sliding_sphere_ends_rolling_at_five_sevenths_of_its_speed() {
         impact_velocity: v0,
         skin: 0.2 * RADIUS,
     };
-    let mut dem = Dem::new(settings, vec![m], vec![0], vec![floor()], open_box(1e-2));
+    let mut dem = Dem::new(settings, vec![m], vec![floor()], open_box(1e-2), 1);
     let dt = dem.time_step(&particles);
     let sliding_time = 2.0 * v0 / (7.0 * friction * 9.81);
     let steps = (3.0 * sliding_time / dt) as usize;
@@ -238,9 +238,9 @@ fn an_elastic_frictionless_box_of_1000_spheres_conserves_energy_over_1e5_steps()
     let mut dem = Dem::new(
         settings,
         vec![material(1.0, 0.0)],
-        vec![0; particles.len()],
         walls,
         open_box(size),
+        particles.len(),
     );
     let dt = dem.time_step(&particles);
     let g = Vector3::zeros();
@@ -311,9 +311,9 @@ fn a_poured_packing_of_1000_spheres_comes_to_rest_in_the_random_packing_range() 
     let mut dem = Dem::new(
         settings,
         vec![material(0.5, 0.5)],
-        vec![0; particles.len()],
         vec![floor()],
         domain,
+        particles.len(),
     );
     let dt = dem.time_step(&particles);
     let g = Vector3::new(0.0, 0.0, -9.81);

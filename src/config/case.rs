@@ -1,5 +1,6 @@
 //! The validated case: SI units, every default filled in, ready to build a simulation.
 
+use super::contacts::ContactSetup;
 use super::raw::*;
 use crate::fluid::{FluidProperties, SolverSettings, UniformStream};
 use crate::grid::{Boundary, Grid};
@@ -28,6 +29,8 @@ pub struct Case {
     pub ibm: IbmSettings,
     /// A uniform stream kept by a fringe region (a body held in a free stream).
     pub stream: Option<UniformStream>,
+    /// The contact model (spheres do not touch without one).
+    pub contacts: Option<ContactSetup>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -154,14 +157,49 @@ impl Case {
                 rate: Some(s.rate),
             }),
             packing: None,
-            particles: (!self.particles.is_empty())
-                .then(|| self.particles.iter().map(raw_particle).collect()),
+            particles: (!self.particles.is_empty()).then(|| {
+                self.particles
+                    .iter()
+                    .map(|p| raw_particle(p, self.contacts.as_ref()))
+                    .collect()
+            }),
+            contacts: self.contacts.as_ref().map(raw_contacts),
+            materials: self.contacts.as_ref().map(|c| {
+                c.materials
+                    .iter()
+                    .map(|(name, m)| RawMaterial {
+                        name: Some(name.clone()),
+                        young_modulus: Some(m.young_modulus),
+                        collision_time: None,
+                        poisson_ratio: Some(m.poisson_ratio),
+                        restitution: Some(m.restitution),
+                        friction: Some(m.friction),
+                        rolling_friction: Some(m.rolling_friction),
+                    })
+                    .collect()
+            }),
         }
     }
 }
 
+fn raw_contacts(c: &ContactSetup) -> RawContacts {
+    let name = |i: usize| Some(c.materials[i].0.clone());
+    RawContacts {
+        steps_per_collision: Some(c.settings.steps_per_collision),
+        impact_velocity: Some(c.settings.impact_velocity),
+        skin: Some(c.settings.skin),
+        wall_material: name(c.wall_material),
+        pipe: c.pipe.map(|p| RawPipe {
+            axis: Some(crate::grid::AXIS_NAMES[p.axis].to_string()),
+            centre: Some(p.centre),
+            radius: Some(p.radius),
+            material: name(p.material),
+        }),
+    }
+}
+
 /// A sphere as an explicit `[[particles]]` entry.
-fn raw_particle(p: &Particle) -> RawParticle {
+fn raw_particle(p: &Particle, contacts: Option<&ContactSetup>) -> RawParticle {
     let array = |v: &nalgebra::Vector3<f64>| Some([v.x, v.y, v.z]);
     RawParticle {
         diameter: Some(p.diameter),
@@ -176,5 +214,6 @@ fn raw_particle(p: &Particle) -> RawParticle {
             ]
         }),
         motion: Some(p.motion.name().into()),
+        material: contacts.map(|c| c.materials[p.material].0.clone()),
     }
 }

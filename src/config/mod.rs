@@ -6,6 +6,7 @@
 
 mod case;
 mod cell_counts;
+mod contacts;
 mod error;
 mod particles;
 mod raw;
@@ -15,6 +16,7 @@ mod validate;
 
 pub use case::{Case, HealthControl, OutputControl, StepControl, StopControl, TimeControl};
 pub use cell_counts::multigrid_friendly;
+pub use contacts::{contact_domain, ContactSetup, Pipe, MIN_STEPS_PER_COLLISION};
 pub use error::CaseError;
 pub use particles::MIN_CELLS_PER_DIAMETER;
 

@@ -1,8 +1,9 @@
 //! The spheres of a case: an explicit `[[particles]]` list or a seeded random `[packing]`, and
 //! the `[ibm]` settings. Rules: positive diameter and density; at least
 //! [`MIN_CELLS_PER_DIAMETER`] cells per diameter on cubic cells; inside the domain (wrapped along
-//! periodic axes); no overlaps; and, until contacts are modelled, a gap of at least one cell to
-//! every other sphere and every non-periodic boundary.
+//! periodic axes); no overlaps; a `material` among the `[[materials]]` (see `contacts`); and,
+//! without `[contacts]`, a gap of at least one cell to every other sphere and every
+//! non-periodic boundary.
 
 use super::raw::{RawCase, RawIbm, RawPacking, RawParticle};
 use super::CaseError;
@@ -20,6 +21,8 @@ const MOTIONS: &str = "\"free\", \"fixed\" or \"prescribed\"";
 
 struct Rules<'a> {
     file: &'a str,
+    /// The `[[materials]]` names.
+    materials: &'a [String],
 }
 
 impl Rules<'_> {
@@ -45,6 +48,12 @@ impl Rules<'_> {
         }
     }
 
+    /// The material index named at `key`.
+    fn material(&self, key: &str, given: Option<&str>) -> Result<usize, CaseError> {
+        let ck = super::validate::Checker { file: self.file };
+        super::contacts::material_index(&ck, self.materials, key, given)
+    }
+
     fn vector(&self, key: &str, value: [f64; 3]) -> Result<Vector3<f64>, CaseError> {
         match value.iter().position(|v| !v.is_finite()) {
             None => Ok(Vector3::from(value)),
@@ -68,13 +77,16 @@ impl Rules<'_> {
     }
 }
 
-/// The spheres and IBM settings of `raw` on `grid`.
+/// The spheres and IBM settings of `raw` on `grid`; `materials` are the contact materials'
+/// names, and with `contacts` spheres may come closer than a cell.
 pub fn particles(
     raw: &RawCase,
     grid: &Grid,
     file: &str,
+    materials: &[String],
+    contacts: bool,
 ) -> Result<(Vec<Particle>, IbmSettings), CaseError> {
-    let rules = Rules { file };
+    let rules = Rules { file, materials };
     let ibm = ibm_settings(&rules, raw.ibm.as_ref())?;
     let list = raw.particles.as_deref().unwrap_or_default();
     if list.is_empty() && raw.packing.is_none() {
@@ -104,7 +116,7 @@ pub fn particles(
             .collect::<Result<Vec<_>, _>>()?,
     };
     if let Some(approach) = closest_approach(grid, &particles) {
-        check_gap(&rules, &approach, &particles, grid)?;
+        check_gap(&rules, &approach, &particles, grid, contacts)?;
     }
     Ok((particles, ibm))
 }
@@ -185,6 +197,7 @@ fn particle(
     let mut p = Particle::new(diameter, density, position, motion);
     p.velocity = velocity;
     p.angular_velocity = angular;
+    p.material = rules.material(&key("material"), raw.material.as_deref())?;
     Ok(p)
 }
 
@@ -260,6 +273,7 @@ fn packed(rules: &Rules, raw: &RawPacking, grid: &Grid) -> Result<Vec<Particle>,
             diameter,
             density,
             share,
+            material: rules.material(&key("material"), s.material.as_deref())?,
         });
     }
     let total: f64 = species.iter().map(|s| s.share).sum();
@@ -280,10 +294,12 @@ fn check_gap(
     approach: &Approach,
     particles: &[Particle],
     grid: &Grid,
+    contacts: bool,
 ) -> Result<(), CaseError> {
     use crate::particles::Between;
     let h = grid.spacing[0];
-    if approach.gap >= h * (1.0 - 1e-9) {
+    let least = if contacts { 0.0 } else { h * (1.0 - 1e-9) };
+    if approach.gap >= least {
         return Ok(());
     }
     let (key, what) = match approach.between {
@@ -292,7 +308,7 @@ fn check_gap(
             let what = if approach.gap < 0.0 {
                 format!("not overlap particles[{i}] (centres {d:e} m apart, radii sum {:e} m)", particles[i].radius() + particles[j].radius())
             } else {
-                format!("keep at least one cell (Δx = {h:e} m) from particles[{i}]; contacts are not modelled yet")
+                format!("keep at least one cell (Δx = {h:e} m) from particles[{i}] (without a [contacts] table spheres do not touch)")
             };
             (format!("particles[{j}].position"), what)
         }
@@ -303,7 +319,7 @@ fn check_gap(
         } => (
             format!("particles[{particle}].position[{axis}]"),
             format!(
-                "keep the sphere at least one cell (Δx = {h:e} m) from the {}_{} boundary; contacts are not modelled yet",
+                "keep the sphere at least one cell (Δx = {h:e} m) from the {}_{} boundary (without a [contacts] table spheres do not touch)",
                 AXIS_NAMES[axis],
                 ["min", "max"][side]
             ),

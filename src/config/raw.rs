@@ -18,6 +18,8 @@ pub struct RawCase {
     pub stream: Option<RawStream>,
     pub packing: Option<RawPacking>,
     pub particles: Option<Vec<RawParticle>>,
+    pub contacts: Option<RawContacts>,
+    pub materials: Option<Vec<RawMaterial>>,
 }
 
 #[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
@@ -128,6 +130,7 @@ pub struct RawParticle {
     pub velocity: Option<[f64; 3]>,
     pub angular_velocity: Option<[f64; 3]>,
     pub motion: Option<String>,
+    pub material: Option<String>,
 }
 
 #[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
@@ -144,6 +147,7 @@ pub struct RawSpecies {
     pub diameter: Option<f64>,
     pub density: Option<f64>,
     pub share: Option<f64>,
+    pub material: Option<String>,
 }
 
 #[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
@@ -159,6 +163,37 @@ pub struct RawStream {
     pub velocity: Option<[f64; 3]>,
     pub fringe: Option<[f64; 2]>,
     pub rate: Option<f64>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RawContacts {
+    pub steps_per_collision: Option<f64>,
+    pub impact_velocity: Option<f64>,
+    pub skin: Option<f64>,
+    pub wall_material: Option<String>,
+    pub pipe: Option<RawPipe>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RawPipe {
+    pub axis: Option<String>,
+    pub centre: Option<[f64; 2]>,
+    pub radius: Option<f64>,
+    pub material: Option<String>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RawMaterial {
+    pub name: Option<String>,
+    pub young_modulus: Option<f64>,
+    pub collision_time: Option<f64>,
+    pub poisson_ratio: Option<f64>,
+    pub restitution: Option<f64>,
+    pub friction: Option<f64>,
+    pub rolling_friction: Option<f64>,
 }
 
 /// Parses TOML text into the raw schema, mapping every serde error to a one-line `CaseError`.

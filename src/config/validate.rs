@@ -255,7 +255,10 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
     };
 
     let acceleration: [f64; 3] = std::array::from_fn(|d| gravity[d] + body_force[d]);
-    let (particles, ibm) = super::particles::particles(raw, &grid, file)?;
+    let names = super::contacts::material_names(&ck, raw)?;
+    let (particles, ibm) =
+        super::particles::particles(raw, &grid, file, &names, raw.contacts.is_some())?;
+    let contacts = super::contacts::contacts(&ck, raw, &grid, &particles, gravity, names)?;
     let stream = super::stream::stream(&ck, raw.stream.as_ref(), &grid, &particles)?;
     let moving_wall = grid
         .boundaries
@@ -287,6 +290,7 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
         particles,
         ibm,
         stream,
+        contacts,
     })
 }
 

@@ -73,9 +73,8 @@ impl Energy {
 #[derive(Debug, Clone)]
 pub struct Dem {
     pub settings: DemSettings,
+    /// The materials a sphere's `material` and a wall's index.
     pub materials: Vec<Material>,
-    /// Material of each sphere.
-    pub material_of: Vec<usize>,
     pub walls: Vec<Wall>,
     pub domain: Domain,
     neighbours: NeighbourList,
@@ -122,23 +121,22 @@ fn inertia(p: &Particle) -> (f64, f64) {
 }
 
 impl Dem {
+    /// The contact model of `count` spheres.
     pub fn new(
         settings: DemSettings,
         materials: Vec<Material>,
-        material_of: Vec<usize>,
         walls: Vec<Wall>,
         domain: Domain,
+        count: usize,
     ) -> Self {
-        let count = material_of.len() * walls.len();
         Dem {
             neighbours: NeighbourList::new(settings.skin),
             settings,
             materials,
-            material_of,
+            wall_springs: vec![Vector3::zeros(); count * walls.len()],
             walls,
             domain,
             pair_springs: Vec::new(),
-            wall_springs: vec![Vector3::zeros(); count],
             loads: None,
         }
     }
@@ -156,14 +154,14 @@ impl Dem {
     fn pair_constants(&self, particles: &[Particle], i: usize, j: usize) -> PairConstants {
         let (a, b) = (&particles[i], &particles[j]);
         PairConstants::spheres(
-            (a.radius(), a.mass(), &self.materials[self.material_of[i]]),
-            (b.radius(), b.mass(), &self.materials[self.material_of[j]]),
+            (a.radius(), a.mass(), &self.materials[a.material]),
+            (b.radius(), b.mass(), &self.materials[b.material]),
         )
     }
 
-    fn wall_constants(&self, p: &Particle, i: usize, wall: &Wall) -> PairConstants {
+    fn wall_constants(&self, p: &Particle, wall: &Wall) -> PairConstants {
         PairConstants::wall(
-            (p.radius(), p.mass(), &self.materials[self.material_of[i]]),
+            (p.radius(), p.mass(), &self.materials[p.material]),
             &self.materials[wall.material],
             wall.curvature(),
         )
@@ -174,7 +172,7 @@ impl Dem {
         // The smallest sphere of each material present (t_c grows with the size).
         let mut smallest: Vec<Option<usize>> = vec![None; self.materials.len()];
         for (i, p) in particles.iter().enumerate() {
-            let slot = &mut smallest[self.material_of[i]];
+            let slot = &mut smallest[p.material];
             if slot.map_or(true, |k| p.mass() < particles[k].mass()) {
                 *slot = Some(i);
             }
@@ -187,7 +185,7 @@ impl Dem {
                 shortest = shortest.min(self.pair_constants(particles, i, j).contact_time(v0));
             }
             for wall in &self.walls {
-                let pair = self.wall_constants(&particles[i], i, wall);
+                let pair = self.wall_constants(&particles[i], wall);
                 shortest = shortest.min(pair.contact_time(v0));
             }
         }
@@ -277,8 +275,7 @@ impl Dem {
         let loads = springs
             .par_chunks_mut(walls)
             .zip(particles.par_iter().zip(damping))
-            .enumerate()
-            .map(|(i, (springs, (p, damp)))| {
+            .map(|(springs, (p, damp))| {
                 let mut load = ContactLoad::default();
                 for (wall, spring) in this.walls.iter().zip(springs.iter_mut()) {
                     let at = wall.locate(&p.position);
@@ -295,7 +292,7 @@ impl Dem {
                         displacement: dt * (Velocities::of(p).at(&lever) - wall.velocity),
                         relative_spin: damp.angular,
                     };
-                    let pair = this.wall_constants(p, i, wall);
+                    let pair = this.wall_constants(p, wall);
                     let f = contact_force(&pair, &touch, spring);
                     load.force += f.force;
                     load.torque += lever.cross(&f.tangential) + f.rolling_torque;
@@ -371,11 +368,11 @@ impl Dem {
                 energy.elastic += normal_energy(&pair, overlap);
             }
         }
-        for (i, p) in particles.iter().enumerate() {
+        for p in particles {
             for wall in &self.walls {
                 let overlap = p.radius() - wall.locate(&p.position).distance;
                 if overlap > 0.0 {
-                    energy.elastic += normal_energy(&self.wall_constants(p, i, wall), overlap);
+                    energy.elastic += normal_energy(&self.wall_constants(p, wall), overlap);
                 }
             }
         }

@@ -55,6 +55,8 @@ pub struct Particle {
     /// Rotation from the body frame to the lab frame.
     pub orientation: UnitQuaternion<f64>,
     pub motion: Motion,
+    /// Index of its contact material (`dem`; 0 when the case has no contacts).
+    pub material: usize,
 }
 
 impl Particle {
@@ -75,6 +77,7 @@ impl Particle {
             angular_velocity,
             orientation: UnitQuaternion::identity(),
             motion,
+            material: 0,
         }
     }
 

@@ -22,6 +22,8 @@ pub struct Species {
     pub density: f64,
     /// Share of the solid volume, in (0, 1].
     pub share: f64,
+    /// Contact material index.
+    pub material: usize,
 }
 
 /// Attempts per sphere before the placement gives up.
@@ -61,7 +63,10 @@ pub fn place_random(
     let mut placed: Vec<Particle> = Vec::with_capacity(wanted);
     for s in order {
         let Species {
-            diameter, density, ..
+            diameter,
+            density,
+            material,
+            ..
         } = species[s];
         let radius = 0.5 * diameter;
         for _ in 0..counts[s] {
@@ -92,7 +97,9 @@ pub fn place_random(
                     break candidate;
                 }
             };
-            placed.push(Particle::new(diameter, density, position, Motion::Free));
+            let mut sphere = Particle::new(diameter, density, position, Motion::Free);
+            sphere.material = material;
+            placed.push(sphere);
         }
     }
     Ok(placed)
@@ -125,11 +132,13 @@ mod tests {
                 diameter: 8e-4,
                 density: 2500.0,
                 share: 0.5,
+                material: 0,
             },
             Species {
                 diameter: 4e-4,
                 density: 2500.0,
                 share: 0.5,
+                material: 0,
             },
         ];
         for periodic in [true, false] {
@@ -154,6 +163,7 @@ mod tests {
             diameter: 8e-4,
             density: 2500.0,
             share: 1.0,
+            material: 0,
         }];
         let err = place_random(&box_grid(true), &species, 0.6, 1e-4, 1).unwrap_err();
         assert!(err.placed < err.wanted);

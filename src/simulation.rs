@@ -9,6 +9,12 @@
 //! A case without particles is the fluid step alone. A `[stream]` starts the fluid at the free
 //! stream and relaxes it in its fringe before the spheres force it.
 //!
+//! With `[contacts]` the rigid-body update is the discrete element method's (`dem`): the
+//! hydrodynamic loads of the fluid step are frozen while the spheres take as many equal
+//! sub-steps as the Hertz contact time and the lubrication correction need (velocity Verlet,
+//! which without contacts gives the same update as below). The lubrication correction acts
+//! below $g_c = 2\Delta x$ with the fluid's apparent viscosity from the last step.
+//!
 //! The time step: the fluid's CFL step, the spheres' own CFL bound $C h / \sum_d |U_d|$, and,
 //! for free spheres, their Stokes relaxation time in the most viscous state of the fluid,
 //! $\Delta t \le \tau_p = \rho_p d^2 / (18\,\mu(\dot\gamma \to 0))$. The coupling of the
@@ -17,7 +23,8 @@
 //! 10^3$). With a regularised yield stress the plateau viscosity is large, so this bound is what
 //! limits yield-stress settling runs until the coupling is made implicit.
 
-use crate::config::Case;
+use crate::config::{contact_domain, Case};
+use crate::dem::{Dem, Lubricant, Lubrication, Overlap, DEFAULT_ROUGHNESS};
 use crate::fluid::{Both, FluidSolver, FluidState, StepStats, UniformStream};
 use crate::grid::Grid;
 use crate::ibm::ImmersedSpheres;
@@ -37,6 +44,8 @@ pub struct Simulation {
     ibm: Option<ImmersedSpheres>,
     /// The free stream and its fringe, if the case has one.
     stream: Option<UniformStream>,
+    /// The contacts and their lubrication, if the case has them.
+    dem: Option<(Dem, Lubrication)>,
     gravity: Vector3<f64>,
 }
 
@@ -46,6 +55,8 @@ pub struct CoupledStats {
     pub fluid: StepStats,
     /// Wall time of moving the markers with the spheres, the loads and the rigid-body update [s].
     pub particle_seconds: f64,
+    /// Contact sub-steps of the rigid-body update (0 without contacts).
+    pub substeps: usize,
 }
 
 impl Simulation {
@@ -68,8 +79,23 @@ impl Simulation {
                 case.ibm,
             )
         });
+        let dem = case.contacts.as_ref().map(|c| {
+            let dem = Dem::new(
+                c.settings,
+                c.materials.iter().map(|(_, m)| *m).collect(),
+                c.walls(&case.grid),
+                contact_domain(&case.grid),
+                particles.len(),
+            );
+            let lubrication = Lubrication {
+                cutoff: 2.0 * case.grid.spacing[0],
+                roughness: DEFAULT_ROUGHNESS,
+            };
+            (dem, lubrication)
+        });
         Simulation {
             loads: vec![HydrodynamicLoad::default(); particles.len()],
+            dem,
             solver,
             state,
             particles,
@@ -114,6 +140,18 @@ impl Simulation {
         }
     }
 
+    /// Whether the spheres have a contact model.
+    pub fn has_contacts(&self) -> bool {
+        self.dem.is_some()
+    }
+
+    /// The deepest contact overlap, with contacts.
+    pub fn deepest_overlap(&self) -> Option<Overlap> {
+        self.dem
+            .as_ref()
+            .and_then(|(dem, _)| dem.deepest_overlap(&self.particles))
+    }
+
     /// Advances fluid and spheres by `dt`.
     pub fn step(&mut self, dt: f64) -> CoupledStats {
         let Some(ibm) = self.ibm.as_mut() else {
@@ -124,6 +162,7 @@ impl Simulation {
             return CoupledStats {
                 fluid,
                 particle_seconds: 0.0,
+                substeps: 0,
             };
         };
         let clock = Instant::now();
@@ -138,17 +177,38 @@ impl Simulation {
         let clock = Instant::now();
         self.loads = ibm.loads(dt, self.gravity);
         let grid = &self.solver.grid;
-        for (p, load) in self.particles.iter_mut().zip(&self.loads) {
-            advance(p, load, self.gravity, dt);
-            for a in (0..3).filter(|&a| grid.is_periodic(a)) {
-                let length = grid.cells[a] as f64 * grid.spacing[a];
-                let offset = p.position[a] - grid.origin[a];
-                p.position[a] = grid.origin[a] + offset.rem_euclid(length);
+        let mut substeps = 0;
+        match self.dem.as_mut() {
+            Some((dem, lubrication)) => {
+                let solver = &self.solver;
+                let viscosity = |x: &Vector3<f64>| solver.viscosity_at(&[x.x, x.y, x.z]);
+                let lubricant = Lubricant {
+                    settings: *lubrication,
+                    viscosity: &viscosity,
+                };
+                substeps = dem.advance(
+                    &mut self.particles,
+                    &self.loads,
+                    self.gravity,
+                    dt,
+                    Some(&lubricant),
+                );
+            }
+            None => {
+                for (p, load) in self.particles.iter_mut().zip(&self.loads) {
+                    advance(p, load, self.gravity, dt);
+                    for a in (0..3).filter(|&a| grid.is_periodic(a)) {
+                        let length = grid.cells[a] as f64 * grid.spacing[a];
+                        let offset = p.position[a] - grid.origin[a];
+                        p.position[a] = grid.origin[a] + offset.rem_euclid(length);
+                    }
+                }
             }
         }
         CoupledStats {
             fluid,
             particle_seconds: following + clock.elapsed().as_secs_f64(),
+            substeps,
         }
     }
 }

@@ -88,7 +88,7 @@ fn impact(restitution: f64, speed: f64, steps_per_collision: f64, on_wall: bool)
     };
     let (mut touched, mut duration) = (false, 0.0);
     for _ in 0..100_000 {
-        dem.step(&mut particles, &[], Vector3::zeros(), dt);
+        dem.step(&mut particles, &[], Vector3::zeros(), dt, None);
         if overlapping(&particles) {
             touched = true;
             duration += dt;
@@ -171,7 +171,7 @@ fn a_sliding_sphere_ends_rolling_at_five_sevenths_of_its_speed() {
     let sliding_time = 2.0 * v0 / (7.0 * friction * 9.81);
     let steps = (3.0 * sliding_time / dt) as usize;
     for _ in 0..steps {
-        dem.step(&mut particles, &[], g, dt);
+        dem.step(&mut particles, &[], g, dt, None);
     }
     // Rigid rolling is v = (5/7) v0 about the lever R; the static overlap (δ/R = 3.7e-4 here)
     // shortens the lever to s = R − δ, which conservation of the angular momentum about the
@@ -248,7 +248,7 @@ fn an_elastic_frictionless_box_of_1000_spheres_conserves_energy_over_1e5_steps()
     let start = dem.energy(&particles, g).total();
     let mut worst = 0.0f64;
     for step in 1..=100_000 {
-        dem.step(&mut particles, &[], g, dt);
+        dem.step(&mut particles, &[], g, dt, None);
         if step % 1000 == 0 {
             let drift = (dem.energy(&particles, g).total() / start - 1.0).abs();
             worst = worst.max(drift);
@@ -321,7 +321,7 @@ fn a_poured_packing_of_1000_spheres_comes_to_rest_in_the_random_packing_range() 
     let mut resting = false;
     while time < 1.0 {
         for _ in 0..1000 {
-            dem.step(&mut particles, &[], g, dt);
+            dem.step(&mut particles, &[], g, dt, None);
         }
         time += 1000.0 * dt;
         let fastest = particles

@@ -101,6 +101,48 @@ fn a_sphere_about_to_touch_the_bottom_stops_the_run_with_status_1() {
     assert!(index.matches("part=\"1\"").count() >= 2, "{index}");
 }
 
+/// With `[contacts]` the same sphere lands on the bottom instead of stopping the run: lubrication
+/// brakes the last cells of its fall, the Hertz contact holds it, and it ends at rest on the
+/// floor with an overlap far below a percent of its radius.
+#[test]
+fn a_sphere_with_contacts_lands_on_the_bottom_and_rests_there() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = SMALL_SETTLING
+        .replace(
+            "position = [0.012, 0.012, 0.02]",
+            "position = [0.012, 0.012, 0.0055]",
+        )
+        .replace("density = 1500.0", "density = 8000.0\nmaterial = \"steel\"")
+        .replace("steps = 6", "end_time = 0.4")
+        + r#"
+[contacts]
+impact_velocity = 0.2
+
+[[materials]]
+name = "steel"
+collision_time = 1e-3
+poisson_ratio = 0.3
+restitution = 0.9
+friction = 0.3
+"#;
+    std::fs::write(dir.path().join("landing.toml"), text).unwrap();
+    let out = settle(&["run", "landing.toml", "--out", "run"], dir.path());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    let (header, rows) = read_csv(&dir.path().join("run/particles.csv"));
+    let column = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let (z, w) = (column("z"), column("w"));
+    let lowest = rows.iter().map(|r| r[z]).fold(f64::INFINITY, f64::min);
+    assert!(lowest > 0.004 * (1.0 - 0.01), "overlap {}", 0.004 - lowest);
+    let last = rows.last().unwrap();
+    assert!(
+        (last[z] - 0.004).abs() < 0.004 * 0.01,
+        "rests at z = {}",
+        last[z]
+    );
+    assert!(last[w].abs() < 1e-3, "still moving at {} m/s", last[w]);
+}
+
 #[test]
 fn a_sphere_settling_in_a_bingham_fluid_runs_stably_with_its_yielded_envelope() {
     let dir = tempfile::tempdir().unwrap();

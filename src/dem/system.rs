@@ -24,6 +24,7 @@
 //! same result on any number of threads.
 
 use super::hertz_mindlin::{contact_force, normal_energy, Touch};
+use super::lubrication::Lubricant;
 use super::material::{Material, PairConstants};
 use super::neighbours::{Domain, NeighbourList};
 use super::walls::Wall;
@@ -50,6 +51,40 @@ pub struct DemSettings {
 pub struct ContactLoad {
     pub force: Vector3<f64>,
     pub torque: Vector3<f64>,
+}
+
+/// The deepest overlap of a contact.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Overlap {
+    /// $\delta$ [m].
+    pub depth: f64,
+    /// $\delta$ over the smaller radius of the two.
+    pub fraction: f64,
+    pub particle: usize,
+    /// The other sphere, or the wall's index.
+    pub other: Touching,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Touching {
+    Particle(usize),
+    Wall(usize),
+}
+
+impl std::fmt::Display for Overlap {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let other = match self.other {
+            Touching::Particle(j) => format!("particle {j}"),
+            Touching::Wall(w) => format!("contact wall {w}"),
+        };
+        write!(
+            f,
+            "particle {} overlaps {other} by {:.3e} m ({:.1} % of the smaller radius)",
+            self.particle,
+            self.depth,
+            100.0 * self.fraction
+        )
+    }
 }
 
 /// Mechanical energy of the spheres [J].
@@ -89,6 +124,8 @@ pub struct Dem {
 /// A touching pair's result.
 struct PairResult {
     pair: (u32, u32),
+    /// In contact (else only lubricated).
+    touching: bool,
     spring: Vector3<f64>,
     force: Vector3<f64>,
     torque_i: Vector3<f64>,
@@ -200,6 +237,7 @@ impl Dem {
         particles: &[Particle],
         damping: &[Velocities],
         dt: f64,
+        lubricant: Option<&Lubricant>,
     ) -> Vec<ContactLoad> {
         let centres: Vec<Vector3<f64>> = particles.iter().map(|p| p.position).collect();
         let radii: Vec<f64> = particles.iter().map(Particle::radius).collect();
@@ -214,15 +252,32 @@ impl Dem {
                 let d = this.domain.minimum_image(a.position - b.position);
                 let distance = d.norm();
                 let overlap = a.radius() + b.radius() - distance;
-                if overlap <= 0.0 {
-                    return None;
-                }
                 let n = d / distance;
+                let (da, db) = (&damping[i as usize], &damping[j as usize]);
+                if overlap <= 0.0 {
+                    let lubricant = lubricant?;
+                    let gap = -overlap;
+                    let middle = b.position + d - n * (a.radius() + 0.5 * gap);
+                    let pair = this.pair_constants(particles, i as usize, j as usize);
+                    let force = lubricant.settings.force(
+                        (lubricant.viscosity)(&middle),
+                        pair.radius,
+                        gap,
+                        (da.linear - db.linear).dot(&n),
+                    );
+                    return (force != 0.0).then(|| PairResult {
+                        pair: (i, j),
+                        touching: false,
+                        spring: Vector3::zeros(),
+                        force: n * force,
+                        torque_i: Vector3::zeros(),
+                        torque_j: Vector3::zeros(),
+                    });
+                }
                 let (lever_i, lever_j) = (
                     -n * (a.radius() - 0.5 * overlap),
                     n * (b.radius() - 0.5 * overlap),
                 );
-                let (da, db) = (&damping[i as usize], &damping[j as usize]);
                 let touch = Touch {
                     overlap,
                     normal: n,
@@ -239,6 +294,7 @@ impl Dem {
                 let f = contact_force(&pair, &touch, &mut spring);
                 Some(PairResult {
                     pair: (i, j),
+                    touching: true,
                     spring,
                     force: f.force,
                     torque_i: lever_i.cross(&f.tangential) + f.rolling_torque,
@@ -246,7 +302,7 @@ impl Dem {
                 })
             })
             .collect();
-        let mut loads: Vec<ContactLoad> = self.wall_loads(particles, damping, dt);
+        let mut loads: Vec<ContactLoad> = self.wall_loads(particles, damping, dt, lubricant);
         self.pair_springs.clear();
         for r in results {
             let (i, j) = (r.pair.0 as usize, r.pair.1 as usize);
@@ -254,7 +310,9 @@ impl Dem {
             loads[i].torque += r.torque_i;
             loads[j].force -= r.force;
             loads[j].torque += r.torque_j;
-            self.pair_springs.push((r.pair, r.spring));
+            if r.touching {
+                self.pair_springs.push((r.pair, r.spring));
+            }
         }
         loads
     }
@@ -265,6 +323,7 @@ impl Dem {
         particles: &[Particle],
         damping: &[Velocities],
         dt: f64,
+        lubricant: Option<&Lubricant>,
     ) -> Vec<ContactLoad> {
         let walls = self.walls.len();
         if walls == 0 {
@@ -282,6 +341,19 @@ impl Dem {
                     let overlap = p.radius() - at.distance;
                     if overlap <= 0.0 {
                         *spring = Vector3::zeros();
+                        if let Some(lubricant) = lubricant {
+                            let gap = -overlap;
+                            let middle = p.position - at.normal * (p.radius() + 0.5 * gap);
+                            let radius = this.wall_constants(p, wall).radius;
+                            let rate = (damp.linear - wall.velocity).dot(&at.normal);
+                            let force = lubricant.settings.force(
+                                (lubricant.viscosity)(&middle),
+                                radius,
+                                gap,
+                                rate,
+                            );
+                            load.force += at.normal * force;
+                        }
                         continue;
                     }
                     let lever = -at.normal * at.distance;
@@ -304,14 +376,16 @@ impl Dem {
         loads
     }
 
-    /// One velocity-Verlet step of `dt` under the contacts, the frozen `external` loads (one per
-    /// sphere) and gravity `g`.
+    /// One velocity-Verlet step of `dt` under the contacts (and the `lubricant`'s correction,
+    /// if the spheres are in a fluid), the frozen `external` loads (one per sphere, or none)
+    /// and gravity `g`.
     pub fn step(
         &mut self,
         particles: &mut [Particle],
         external: &[HydrodynamicLoad],
         g: Vector3<f64>,
         dt: f64,
+        lubricant: Option<&Lubricant>,
     ) {
         let loads = match self.loads.take() {
             Some(loads) => loads,
@@ -332,14 +406,84 @@ impl Dem {
         let mut predicted: Vec<Particle> = particles.to_vec();
         kick(&mut predicted, &loads, external, g, 0.5 * dt);
         let damping: Vec<Velocities> = predicted.iter().map(Velocities::of).collect();
-        let loads = self.evaluate(particles, &damping, dt);
+        let loads = self.evaluate(particles, &damping, dt, lubricant);
         kick(particles, &loads, external, g, 0.5 * dt);
         self.loads = Some(loads);
     }
 
+    /// Advances `particles` over a fluid step `dt` in equal sub-steps no longer than
+    /// [`Dem::time_step`] (and the lubrication's stable step), with the `external` loads
+    /// frozen; returns the number of sub-steps.
+    pub fn advance(
+        &mut self,
+        particles: &mut [Particle],
+        external: &[HydrodynamicLoad],
+        g: Vector3<f64>,
+        dt: f64,
+        lubricant: Option<&Lubricant>,
+    ) -> usize {
+        let mut longest = self.time_step(particles);
+        if let Some(lubricant) = lubricant {
+            longest = longest.min(self.lubrication_step(particles, lubricant));
+        }
+        let count = (dt / longest).ceil().max(1.0) as usize;
+        for _ in 0..count {
+            self.step(particles, external, g, dt / count as f64, lubricant);
+        }
+        count
+    }
+
+    /// The lubrication's stable step over the gaps that may close below its cut-off within
+    /// the skin, each at the apparent viscosity in its middle now [s].
+    fn lubrication_step(&mut self, particles: &[Particle], lubricant: &Lubricant) -> f64 {
+        let centres: Vec<Vector3<f64>> = particles.iter().map(|p| p.position).collect();
+        let radii: Vec<f64> = particles.iter().map(Particle::radius).collect();
+        self.neighbours.update(&self.domain, &centres, &radii);
+        let reach = lubricant.settings.cutoff + self.settings.skin;
+        let this = &*self;
+        let pairs = self
+            .neighbours
+            .pairs
+            .par_iter()
+            .filter_map(|&(i, j)| {
+                let (a, b) = (&particles[i as usize], &particles[j as usize]);
+                let d = this.domain.minimum_image(a.position - b.position);
+                let gap = d.norm() - a.radius() - b.radius();
+                (gap < reach).then(|| {
+                    let middle = b.position + d * (1.0 - (a.radius() + 0.5 * gap) / d.norm());
+                    let pair = this.pair_constants(particles, i as usize, j as usize);
+                    let mu = (lubricant.viscosity)(&middle);
+                    lubricant.settings.stable_step(mu, pair.radius, pair.mass)
+                })
+            })
+            .reduce(|| f64::INFINITY, f64::min);
+        let walls = particles
+            .par_iter()
+            .map(|p| {
+                let mut shortest = f64::INFINITY;
+                for wall in &this.walls {
+                    let at = wall.locate(&p.position);
+                    let gap = at.distance - p.radius();
+                    if gap < reach {
+                        let middle = p.position - at.normal * (p.radius() + 0.5 * gap);
+                        let pair = this.wall_constants(p, wall);
+                        let mu = (lubricant.viscosity)(&middle);
+                        shortest = shortest.min(lubricant.settings.stable_step(
+                            mu,
+                            pair.radius,
+                            pair.mass,
+                        ));
+                    }
+                }
+                shortest
+            })
+            .reduce(|| f64::INFINITY, f64::min);
+        pairs.min(walls)
+    }
+
     fn evaluate_now(&mut self, particles: &[Particle]) -> Vec<ContactLoad> {
         let now: Vec<Velocities> = particles.iter().map(Velocities::of).collect();
-        self.evaluate(particles, &now, 0.0)
+        self.evaluate(particles, &now, 0.0, None)
     }
 
     /// The current contact loads (evaluated now if no step has been taken).
@@ -348,6 +492,40 @@ impl Dem {
             self.loads = Some(self.evaluate_now(particles));
         }
         self.loads.as_deref().expect("just evaluated")
+    }
+
+    /// The contact whose overlap is the largest fraction of the smaller radius, if any
+    /// sphere touches (over the listed pairs, so after at least one step).
+    pub fn deepest_overlap(&self, particles: &[Particle]) -> Option<Overlap> {
+        let mut deepest: Option<Overlap> = None;
+        let mut consider = |o: Overlap| {
+            if o.depth > 0.0 && deepest.map_or(true, |d| o.fraction > d.fraction) {
+                deepest = Some(o);
+            }
+        };
+        for &(i, j) in &self.neighbours.pairs {
+            let (a, b) = (&particles[i as usize], &particles[j as usize]);
+            let depth =
+                a.radius() + b.radius() - self.domain.minimum_image(a.position - b.position).norm();
+            consider(Overlap {
+                depth,
+                fraction: depth / a.radius().min(b.radius()),
+                particle: i as usize,
+                other: Touching::Particle(j as usize),
+            });
+        }
+        for (i, p) in particles.iter().enumerate() {
+            for (w, wall) in self.walls.iter().enumerate() {
+                let depth = p.radius() - wall.locate(&p.position).distance;
+                consider(Overlap {
+                    depth,
+                    fraction: depth / p.radius(),
+                    particle: i,
+                    other: Touching::Wall(w),
+                });
+            }
+        }
+        deepest
     }
 
     /// Kinetic, elastic and gravitational energy of `particles` under gravity `g`.

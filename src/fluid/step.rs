@@ -234,6 +234,35 @@ impl FluidSolver {
         fields + viscous + self.projection.bytes()
     }
 
+    /// The apparent viscosity [Pa s] at `point`: the constant one of a Newtonian fluid, else
+    /// the lagged cell-centre value of the last step in the cell holding `point` (wrapped along
+    /// periodic axes, clamped to the domain along the others).
+    pub fn viscosity_at(&self, point: &[f64; 3]) -> f64 {
+        match &self.viscous {
+            ViscousSolve::Newtonian(_) => self
+                .properties
+                .rheology
+                .constant_viscosity()
+                .expect("a Newtonian fluid"),
+            ViscousSolve::Coupled(v) => {
+                let grid = &self.grid;
+                let cell: [usize; 3] = std::array::from_fn(|a| {
+                    let n = grid.cells[a];
+                    let unit = (point[a] - grid.origin[a]) / (n as f64 * grid.spacing[a]);
+                    let unit = if grid.is_periodic(a) {
+                        unit.rem_euclid(1.0)
+                    } else {
+                        unit
+                    };
+                    // Padded index: interior cells are 1..=n.
+                    1 + ((unit * n as f64).floor().max(0.0) as usize).min(n - 1)
+                });
+                let dims = [grid.cells[0] + 2, grid.cells[1] + 2, grid.cells[2] + 2];
+                v.centre_viscosity(cell[0] + dims[0] * (cell[1] + dims[1] * cell[2]))
+            }
+        }
+    }
+
     /// The CFL-limited step for `state` (see [`cfl_time_step`]), with this solver's body force;
     /// `None` when nothing bounds it.
     pub fn cfl_time_step(&self, state: &FluidState, cfl: f64, dt_max: Option<f64>) -> Option<f64> {

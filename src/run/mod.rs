@@ -8,15 +8,17 @@
 //! ```
 //!
 //! A failed health check writes the last healthy state to `fields/last_good.vtr`, flushes the
-//! time series and returns [`RunError::Diverged`]. A sphere closer than one cell to another or
-//! to a boundary (contacts are not modelled yet) ends the run with a final snapshot and
-//! [`RunError::Contact`].
+//! time series and returns [`RunError::Diverged`]. Without `[contacts]`, a sphere closer than
+//! one cell to another or to a boundary ends the run with a final snapshot and
+//! [`RunError::Contact`]; with them, an overlap deeper than [`MAX_OVERLAP`] of a radius ends it
+//! with [`RunError::Overlap`].
 
 mod snapshot;
 
 pub use snapshot::{write_fields, Snapshots};
 
 use crate::config::{Case, CaseError, StepControl, StopControl};
+use crate::dem::Overlap;
 use crate::fluid::{cfl_number, kinetic_energy, max_divergence, StepStats, YieldDiagnostics};
 use crate::grid::Field;
 use crate::io::{write_atomic, ParticleRow, SeriesRow, TimeSeries};
@@ -65,14 +67,23 @@ pub enum RunError {
         saved_step: u64,
         saved: PathBuf,
     },
-    #[error("stopped at step {step} (t = {time:.6e} s): {approach}, closer than one cell (Δx = {spacing:.3e} m); contacts are not modelled yet, so the run cannot go on (final state written to the fields)")]
+    #[error("stopped at step {step} (t = {time:.6e} s): {approach}, closer than one cell (Δx = {spacing:.3e} m); without a [contacts] table spheres cannot touch, so the run cannot go on (final state written to the fields)")]
     Contact {
         step: u64,
         time: f64,
         approach: Approach,
         spacing: f64,
     },
+    #[error("stopped at step {step} (t = {time:.6e} s): {overlap}, beyond the {limit} % where the Hertz law holds; stiffen the material (young_modulus or a shorter collision_time) or raise contacts.impact_velocity (final state written to the fields)", limit = 100.0 * MAX_OVERLAP)]
+    Overlap {
+        step: u64,
+        time: f64,
+        overlap: Overlap,
+    },
 }
+
+/// Largest contact overlap, as a fraction of the smaller radius, a run accepts.
+pub const MAX_OVERLAP: f64 = 0.1;
 
 fn io_error(path: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
     move |source| RunError::Io {
@@ -253,7 +264,22 @@ pub fn run_case(
             last_good.pressure.clone_from(&state.pressure);
             last_good.step = state.step;
         }
-        if let Some(approach) = closest_approach(&grid, &sim.particles) {
+        if let Some(overlap) = sim.deepest_overlap() {
+            if overlap.fraction > MAX_OVERLAP {
+                observer.record(&sim, &stats, &mut series, &mut particle_series);
+                flush(&series, &particle_series)?;
+                snapshot(&mut snapshots, &sim)?;
+                return Err(RunError::Overlap {
+                    step: sim.state.step,
+                    time: sim.state.time,
+                    overlap,
+                });
+            }
+        }
+        let approach = (!sim.has_contacts())
+            .then(|| closest_approach(&grid, &sim.particles))
+            .flatten();
+        if let Some(approach) = approach {
             if approach.gap < grid.spacing[0] {
                 observer.record(&sim, &stats, &mut series, &mut particle_series);
                 flush(&series, &particle_series)?;

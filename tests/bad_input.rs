@@ -2,7 +2,7 @@
 //! never a panic (issue 2, "Bad input").
 
 mod common;
-use common::{settle, SMALL_CAVITY, SMALL_SETTLING, SMALL_STREAM};
+use common::{settle, CONTACTS, SMALL_CAVITY, SMALL_SETTLING, SMALL_STREAM};
 
 /// (what is wrong, the TOML edit as (from, to) on the small cavity, text the message must name)
 const CASES: &[(&str, (&str, &str), &str)] = &[
@@ -428,5 +428,105 @@ fn rejected_with(dir: &std::path::Path, name: &str, text: &str, what: &str, expe
     assert!(
         stderr.contains(expected),
         "{what}: expected `{expected}` in: {stderr}"
+    );
+}
+
+/// (what, line of `SMALL_SETTLING` + `CONTACTS` to replace, replacement, expected message).
+const CONTACT_CASES: &[(&str, &str, &str, &str)] = &[
+    (
+        "a sphere of an unknown material",
+        "density = 1500.0",
+        "density = 1500.0\nmaterial = \"brass\"",
+        "particles[0].material must name one of the [[materials]]: steel",
+    ),
+    (
+        "two stiffnesses",
+        "collision_time = 1e-3",
+        "collision_time = 1e-3\nyoung_modulus = 2e11",
+        "materials[0].collision_time must not be given together with young_modulus",
+    ),
+    (
+        "no stiffness",
+        "collision_time = 1e-3",
+        "",
+        "materials[0].young_modulus is required",
+    ),
+    (
+        "a restitution of zero",
+        "restitution = 0.9",
+        "restitution = 0.0",
+        "materials[0].restitution must be in (0, 1]",
+    ),
+    (
+        "an incompressible Poisson ratio",
+        "poisson_ratio = 0.3",
+        "poisson_ratio = 0.5",
+        "materials[0].poisson_ratio must be in [0, 0.5)",
+    ),
+    (
+        "negative friction",
+        "friction = 0.3",
+        "friction = -0.1",
+        "materials[0].friction must be ≥ 0",
+    ),
+    (
+        "too few sub-steps per collision",
+        "steps_per_collision = 20",
+        "steps_per_collision = 5",
+        "contacts.steps_per_collision must be ≥ 10",
+    ),
+    (
+        "two materials of one name",
+        "friction = 0.3",
+        "friction = 0.3\n[[materials]]\nname = \"steel\"\nyoung_modulus = 1e9\npoisson_ratio = 0.3\nrestitution = 0.5\nfriction = 0.1",
+        "materials[1].name must differ from materials[0].name",
+    ),
+    (
+        "a skin shorter than the lubrication cut-off",
+        "steps_per_collision = 20",
+        "steps_per_collision = 20\nskin = 1e-3",
+        "contacts.skin must be ≥ 2Δx = 2e-3 m",
+    ),
+    (
+        "a pipe across a wall axis",
+        "steps_per_collision = 20",
+        "steps_per_collision = 20\n[contacts.pipe]\naxis = \"z\"\ncentre = [0.012, 0.012]\nradius = 0.01",
+        "contacts.pipe.axis must be a periodic axis of the domain",
+    ),
+    (
+        "materials without contacts",
+        "[contacts]\nimpact_velocity = 0.2\nsteps_per_collision = 20",
+        "",
+        "contacts is required",
+    ),
+];
+
+#[test]
+fn invalid_contacts_exit_2_naming_the_key_and_the_rule() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = format!("{SMALL_SETTLING}{CONTACTS}");
+    for (i, (what, line, replacement, expected)) in CONTACT_CASES.iter().enumerate() {
+        assert!(base.contains(line), "{what}: `{line}` not in the case");
+        let text = base.replacen(line, replacement, 1);
+        rejected_with(
+            dir.path(),
+            &format!("contacts_{i:02}"),
+            &text,
+            what,
+            expected,
+        );
+    }
+}
+
+#[test]
+fn contacts_without_materials_exit_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = format!("{SMALL_SETTLING}\n[contacts]\nimpact_velocity = 0.2\n");
+    rejected_with(
+        dir.path(),
+        "no_materials",
+        &text,
+        "contacts without materials",
+        "materials is required",
     );
 }

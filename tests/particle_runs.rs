@@ -3,7 +3,7 @@
 //! yielded envelope in the time series, and a sphere held in a uniform stream.
 
 mod common;
-use common::{settle, SMALL_SETTLING, SMALL_STREAM};
+use common::{settle, CONTACTS, SMALL_SETTLING, SMALL_STREAM};
 use settle::config::Case;
 use settle::simulation::Simulation;
 
@@ -114,17 +114,7 @@ fn a_sphere_with_contacts_lands_on_the_bottom_and_rests_there() {
         )
         .replace("density = 1500.0", "density = 8000.0\nmaterial = \"steel\"")
         .replace("steps = 6", "end_time = 0.4")
-        + r#"
-[contacts]
-impact_velocity = 0.2
-
-[[materials]]
-name = "steel"
-collision_time = 1e-3
-poisson_ratio = 0.3
-restitution = 0.9
-friction = 0.3
-"#;
+        + CONTACTS;
     std::fs::write(dir.path().join("landing.toml"), text).unwrap();
     let out = settle(&["run", "landing.toml", "--out", "run"], dir.path());
     let stderr = String::from_utf8_lossy(&out.stderr);

@@ -8,8 +8,8 @@
 //! gives two of the case's smallest spheres that Hertz contact time at `impact_velocity`
 //! (written back as `young_modulus`). `[contacts]`: `steps_per_collision` ≥ 10 (default 20);
 //! `impact_velocity` > 0 [m/s] (default $\sqrt{2|\mathbf g|H}$, free fall over the domain's
-//! height $H$ along gravity; required without gravity); `skin` > 0 [m] (default a quarter of
-//! the smallest diameter); `wall_material` names the material of the domain's non-periodic
+//! height $H$ along gravity; required without gravity); `skin` [m] ≥ 2Δx, the lubrication
+//! cut-off (default a quarter of the smallest diameter, at least 2Δx); `wall_material` names the material of the domain's non-periodic
 //! faces (default: the only material); an optional `[contacts.pipe]` with `axis` (a periodic
 //! axis), `centre` (the two other coordinates, in axis order), `radius` and `material` (default
 //! `wall_material`) that fits in the cross-section and holds every sphere. A sphere's
@@ -259,11 +259,19 @@ fn settings(
         .iter()
         .map(|p| p.diameter)
         .fold(f64::INFINITY, f64::min);
+    let cutoff = 2.0 * grid.spacing[0];
     let skin = match table.skin {
         Some(s) => ck.positive("contacts.skin", s)?,
-        None if d_min.is_finite() => 0.25 * d_min,
-        None => grid.spacing[0],
+        None if d_min.is_finite() => (0.25 * d_min).max(cutoff),
+        None => cutoff,
     };
+    if skin < cutoff * (1.0 - 1e-12) {
+        return Err(ck.invalid(
+            "contacts.skin",
+            &format!("be ≥ 2Δx = {cutoff:e} m, the lubrication cut-off, so that every lubricated gap is listed"),
+            skin,
+        ));
+    }
     Ok(DemSettings {
         steps_per_collision: steps,
         impact_velocity,

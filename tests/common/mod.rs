@@ -110,3 +110,17 @@ density = 1000.0
 position = [0.008, 0.008, 0.008]
 motion = "fixed"
 "#;
+
+/// `SMALL_SETTLING`'s sphere made of steel, with contacts.
+pub const CONTACTS: &str = r#"
+[contacts]
+impact_velocity = 0.2
+steps_per_collision = 20
+
+[[materials]]
+name = "steel"
+collision_time = 1e-3
+poisson_ratio = 0.3
+restitution = 0.9
+friction = 0.3
+"#;

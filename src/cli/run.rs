@@ -1,8 +1,8 @@
 //! `settle run CASE.toml`: one simulation.
 
 use super::{with_threads, Failure};
-use crate::config::Case;
-use crate::run::{prepare_output, run_case, RunError, StopReason};
+use crate::config::Input;
+use crate::run::{prepare_output, run_case, run_dem_case, RunError, StopReason};
 use clap::Args;
 use std::path::PathBuf;
 
@@ -26,7 +26,7 @@ pub struct RunArgs {
 }
 
 pub fn run(args: RunArgs) -> Result<(), Failure> {
-    let case = Case::load(&args.case).map_err(|e| Failure::bad_input(e.to_string()))?;
+    let input = Input::load(&args.case).map_err(|e| Failure::bad_input(e.to_string()))?;
     let out = args.out.unwrap_or_else(|| {
         let stem = args
             .case
@@ -38,15 +38,19 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
         RunError::Exists(_) => Failure::bad_input(e.to_string()),
         other => Failure::failed(other.to_string()),
     })?;
+    let size = match &input {
+        Input::Coupled(case) => format!("{} cells", case.grid.cell_count()),
+        Input::DemOnly(case) => format!("{} spheres, contacts only", case.particles.len()),
+    };
     eprintln!(
-        "settle run {}: {} cells → {}",
+        "settle run {}: {size} → {}",
         args.case.display(),
-        case.grid.cell_count(),
         out.display()
     );
     let mut progress = |line: &str| eprintln!("{line}");
-    let result = with_threads(args.threads.map(usize::from), || {
-        run_case(&case, &out, &mut progress)
+    let result = with_threads(args.threads.map(usize::from), || match &input {
+        Input::Coupled(case) => run_case(case, &out, &mut progress),
+        Input::DemOnly(case) => run_dem_case(case, &out, &mut progress),
     })?;
     match result {
         Ok(report) => {

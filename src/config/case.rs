@@ -75,7 +75,7 @@ pub struct HealthControl {
     pub max_divergence: f64,
 }
 
-fn boundary_value(boundary: &Boundary) -> toml::Value {
+pub(super) fn boundary_value(boundary: &Boundary) -> toml::Value {
     match boundary {
         Boundary::Wall { velocity } if velocity.iter().any(|&v| v != 0.0) => {
             let mut table = toml::Table::new();
@@ -163,28 +163,33 @@ impl Case {
                     .map(|p| raw_particle(p, self.contacts.as_ref()))
                     .collect()
             }),
-            contacts: self.contacts.as_ref().map(raw_contacts),
-            materials: self.contacts.as_ref().map(|c| {
-                c.materials
-                    .iter()
-                    .map(|(name, m)| RawMaterial {
-                        name: Some(name.clone()),
-                        young_modulus: Some(m.young_modulus),
-                        collision_time: None,
-                        poisson_ratio: Some(m.poisson_ratio),
-                        restitution: Some(m.restitution),
-                        friction: Some(m.friction),
-                        rolling_friction: Some(m.rolling_friction),
-                    })
-                    .collect()
-            }),
+            contacts: self.contacts.as_ref().map(|c| raw_contacts(c, None)),
+            materials: self.contacts.as_ref().map(raw_materials),
         }
     }
 }
 
-fn raw_contacts(c: &ContactSetup) -> RawContacts {
+/// The `[[materials]]` of a contact model, stiffness as Young's modulus.
+pub(super) fn raw_materials(c: &ContactSetup) -> Vec<RawMaterial> {
+    c.materials
+        .iter()
+        .map(|(name, m)| RawMaterial {
+            name: Some(name.clone()),
+            young_modulus: Some(m.young_modulus),
+            collision_time: None,
+            poisson_ratio: Some(m.poisson_ratio),
+            restitution: Some(m.restitution),
+            friction: Some(m.friction),
+            rolling_friction: Some(m.rolling_friction),
+        })
+        .collect()
+}
+
+/// The `[contacts]` table (with `gravity` for a DEM-only case).
+pub(super) fn raw_contacts(c: &ContactSetup, gravity: Option<[f64; 3]>) -> RawContacts {
     let name = |i: usize| Some(c.materials[i].0.clone());
     RawContacts {
+        gravity,
         steps_per_collision: Some(c.settings.steps_per_collision),
         impact_velocity: Some(c.settings.impact_velocity),
         skin: Some(c.settings.skin),
@@ -199,7 +204,7 @@ fn raw_contacts(c: &ContactSetup) -> RawContacts {
 }
 
 /// A sphere as an explicit `[[particles]]` entry.
-fn raw_particle(p: &Particle, contacts: Option<&ContactSetup>) -> RawParticle {
+pub(super) fn raw_particle(p: &Particle, contacts: Option<&ContactSetup>) -> RawParticle {
     let array = |v: &nalgebra::Vector3<f64>| Some([v.x, v.y, v.z]);
     RawParticle {
         diameter: Some(p.diameter),

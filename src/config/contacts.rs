@@ -1,6 +1,7 @@
 //! The `[contacts]` section and its `[[materials]]`: the discrete element method for the spheres
 //! (`dem`). Without `[contacts]` spheres do not touch, and a run stops when two come closer than
-//! one cell.
+//! one cell. A case with `[contacts]` and no `[fluid]` is a DEM-only run (`dem_case`), whose
+//! gravity is `contacts.gravity` (with a fluid it is `fluid.gravity`).
 //!
 //! Rules. Each material has a unique `name`; exactly one of `young_modulus` [Pa] > 0 or
 //! `collision_time` [s] > 0; `poisson_ratio` in [0, 0.5); `restitution` in (0, 1]; `friction`
@@ -169,6 +170,7 @@ pub(super) fn material_index(
 }
 
 /// The contact model of `raw`, if it has a `[contacts]` table.
+/// `cutoff` is the lubrication's (2Δx in a fluid, 0 without one).
 pub(super) fn contacts(
     ck: &Checker,
     raw: &RawCase,
@@ -176,10 +178,18 @@ pub(super) fn contacts(
     particles: &[Particle],
     gravity: [f64; 3],
     names: Vec<String>,
+    cutoff: f64,
 ) -> Result<Option<ContactSetup>, CaseError> {
     let Some(table) = raw.contacts.as_ref() else {
         return Ok(None);
     };
+    if let (Some(g), true) = (table.gravity, cutoff > 0.0) {
+        return Err(ck.invalid(
+            "contacts.gravity",
+            "be left out when there is a fluid (give fluid.gravity)",
+            format!("{g:?}"),
+        ));
+    }
     let list = raw.materials.as_deref().unwrap_or_default();
     if list.is_empty() {
         return Err(ck.missing(
@@ -187,7 +197,7 @@ pub(super) fn contacts(
             "at least one [[materials]] table (name, young_modulus or collision_time, poisson_ratio, restitution, friction)",
         ));
     }
-    let settings = settings(ck, table, grid, particles, gravity)?;
+    let settings = settings(ck, table, particles, gravity, grid, cutoff)?;
     let smallest = particles
         .iter()
         .min_by(|a, b| a.diameter.total_cmp(&b.diameter));
@@ -225,9 +235,10 @@ pub(super) fn contacts(
 fn settings(
     ck: &Checker,
     table: &RawContacts,
-    grid: &Grid,
     particles: &[Particle],
     gravity: [f64; 3],
+    grid: &Grid,
+    cutoff: f64,
 ) -> Result<DemSettings, CaseError> {
     let steps = table
         .steps_per_collision
@@ -259,11 +270,10 @@ fn settings(
         .iter()
         .map(|p| p.diameter)
         .fold(f64::INFINITY, f64::min);
-    let cutoff = 2.0 * grid.spacing[0];
     let skin = match table.skin {
         Some(s) => ck.positive("contacts.skin", s)?,
         None if d_min.is_finite() => (0.25 * d_min).max(cutoff),
-        None => cutoff,
+        None => cutoff.max(1e-3 * grid.spacing.iter().cloned().fold(0.0, f64::max)),
     };
     if skin < cutoff * (1.0 - 1e-12) {
         return Err(ck.invalid(

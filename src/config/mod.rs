@@ -1,4 +1,6 @@
-//! Case files: TOML → raw serde schema (`raw`) → validated [`Case`] in SI units (`validate`).
+//! Case files: TOML → raw serde schema (`raw`) → validated [`Case`] in SI units (`validate`), or
+//! a [`DemCase`] when the file has `[contacts]` and no `[fluid]` (`dem_case`); [`Input`] reads
+//! either.
 //!
 //! Every rule lives in `validate` (the rheology table in `rheology`); every error names the file, the key, the rule and the value
 //! (`case.toml: fluid.viscosity must be > 0, got -1`). `Case::to_toml` writes the case back with
@@ -7,6 +9,7 @@
 mod case;
 mod cell_counts;
 mod contacts;
+mod dem_case;
 mod error;
 mod particles;
 mod raw;
@@ -17,20 +20,66 @@ mod validate;
 pub use case::{Case, HealthControl, OutputControl, StepControl, StopControl, TimeControl};
 pub use cell_counts::multigrid_friendly;
 pub use contacts::{contact_domain, ContactSetup, Pipe, MIN_STEPS_PER_COLLISION};
+pub use dem_case::DemCase;
 pub use error::CaseError;
 pub use particles::MIN_CELLS_PER_DIAMETER;
 
 use std::path::Path;
 
+/// What a case file describes: a simulation with a fluid, or spheres and contacts alone.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Input {
+    Coupled(Box<Case>),
+    DemOnly(Box<DemCase>),
+}
+
+impl Input {
+    /// Reads and validates a case file of either kind.
+    pub fn load(path: &Path) -> Result<Input, CaseError> {
+        let name = path.display().to_string();
+        let text = read(path)?;
+        Input::from_toml(&text, &name)
+    }
+
+    /// Validates TOML text of either kind; `file` names it in messages.
+    pub fn from_toml(text: &str, file: &str) -> Result<Input, CaseError> {
+        let raw = raw::parse(text, file)?;
+        if raw.fluid.is_none() && raw.contacts.is_some() {
+            Ok(Input::DemOnly(Box::new(dem_case::validate_dem(
+                &raw, file,
+            )?)))
+        } else {
+            Ok(Input::Coupled(Box::new(validate::validate(&raw, file)?)))
+        }
+    }
+}
+
+fn read(path: &Path) -> Result<String, CaseError> {
+    std::fs::read_to_string(path).map_err(|e| CaseError::Unreadable {
+        file: path.display().to_string(),
+        reason: e.to_string(),
+    })
+}
+
+impl DemCase {
+    /// Validates a DEM-only case given as TOML text; `file` names it in messages.
+    pub fn from_toml(text: &str, file: &str) -> Result<DemCase, CaseError> {
+        match Input::from_toml(text, file)? {
+            Input::DemOnly(case) => Ok(*case),
+            Input::Coupled(_) => Err(CaseError::Invalid {
+                file: file.into(),
+                key: "fluid".into(),
+                rule: "be left out of a DEM-only case".into(),
+                value: "a [fluid] table".into(),
+            }),
+        }
+    }
+}
+
 impl Case {
     /// Reads and validates a case file.
     pub fn load(path: &Path) -> Result<Case, CaseError> {
-        let name = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| CaseError::Unreadable {
-            file: name.clone(),
-            reason: e.to_string(),
-        })?;
-        Case::from_toml(&text, &name)
+        Case::from_toml(&read(path)?, &path.display().to_string())
     }
 
     /// Validates a case given as TOML text; `file` names it in messages.

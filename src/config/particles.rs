@@ -23,6 +23,8 @@ struct Rules<'a> {
     file: &'a str,
     /// The `[[materials]]` names.
     materials: &'a [String],
+    /// Whether a grid must resolve the spheres.
+    resolved: bool,
 }
 
 impl Rules<'_> {
@@ -63,7 +65,7 @@ impl Rules<'_> {
 
     /// The cells-per-diameter rule for a sphere of `diameter` given at `key`.
     fn resolved(&self, key: &str, diameter: f64, h: f64) -> Result<(), CaseError> {
-        if diameter / h < MIN_CELLS_PER_DIAMETER * (1.0 - 1e-9) {
+        if self.resolved && diameter / h < MIN_CELLS_PER_DIAMETER * (1.0 - 1e-9) {
             return Err(self.invalid(
                 key,
                 &format!(
@@ -78,22 +80,28 @@ impl Rules<'_> {
 }
 
 /// The spheres and IBM settings of `raw` on `grid`; `materials` are the contact materials'
-/// names, and with `contacts` spheres may come closer than a cell.
+/// names, with `contacts` spheres may come closer than a cell, and `resolved` (a fluid run)
+/// the grid must resolve them (a DEM-only run has no grid).
 pub fn particles(
     raw: &RawCase,
     grid: &Grid,
     file: &str,
     materials: &[String],
     contacts: bool,
+    resolved: bool,
 ) -> Result<(Vec<Particle>, IbmSettings), CaseError> {
-    let rules = Rules { file, materials };
+    let rules = Rules {
+        file,
+        materials,
+        resolved,
+    };
     let ibm = ibm_settings(&rules, raw.ibm.as_ref())?;
     let list = raw.particles.as_deref().unwrap_or_default();
     if list.is_empty() && raw.packing.is_none() {
         return Ok((Vec::new(), ibm));
     }
     let h = grid.spacing[0];
-    if grid.spacing.iter().any(|&s| (s - h).abs() > 1e-9 * h) {
+    if resolved && grid.spacing.iter().any(|&s| (s - h).abs() > 1e-9 * h) {
         return Err(rules.invalid(
             "domain.size",
             "give cubic cells (the same spacing along x, y and z) when there are particles: the delta kernel needs them",
@@ -280,7 +288,8 @@ fn packed(rules: &Rules, raw: &RawPacking, grid: &Grid) -> Result<Vec<Particle>,
     if (total - 1.0).abs() > 1e-6 {
         return Err(rules.invalid("packing.species", "have shares that sum to 1", total));
     }
-    place_random(grid, &species, phi, grid.spacing[0], seed as u64).map_err(|e| {
+    let gap = if rules.resolved { grid.spacing[0] } else { 0.0 };
+    place_random(grid, &species, phi, gap, seed as u64).map_err(|e| {
         rules.invalid(
             "packing.volume_fraction",
             &format!("be reachable: {e}"),

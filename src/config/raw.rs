@@ -168,6 +168,7 @@ pub struct RawStream {
 #[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct RawContacts {
+    pub gravity: Option<[f64; 3]>,
     pub steps_per_collision: Option<f64>,
     pub impact_velocity: Option<f64>,
     pub skin: Option<f64>,

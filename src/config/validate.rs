@@ -79,6 +79,12 @@ impl Checker<'_> {
 
 pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
     let ck = Checker { file };
+    if raw.fluid.is_none() && raw.contacts.is_some() {
+        return Err(ck.missing(
+            "fluid",
+            "a [fluid] table; a case with [contacts] and no [fluid] is a DEM-only run (settle run takes both)",
+        ));
+    }
     let domain = raw
         .domain
         .as_ref()
@@ -196,23 +202,7 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
         )? as usize,
     };
 
-    let output_raw = raw.output.clone().unwrap_or_default();
-    let fields_interval = output_raw.fields_interval.unwrap_or(0.0);
-    if !(fields_interval.is_finite() && fields_interval >= 0.0) {
-        return Err(ck.invalid(
-            "output.fields_interval",
-            "be ≥ 0 (s; 0 = initial and final only)",
-            fields_interval,
-        ));
-    }
-    let output = OutputControl {
-        series_every: ck.count(
-            "output.series_every",
-            output_raw.series_every.unwrap_or(10),
-            1,
-        )?,
-        fields_interval,
-    };
+    let output = output_control(&ck, raw.output.as_ref())?;
 
     let health_raw = raw.health.clone().unwrap_or_default();
     let default_max_cfl = match time.step {
@@ -257,8 +247,9 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
     let acceleration: [f64; 3] = std::array::from_fn(|d| gravity[d] + body_force[d]);
     let names = super::contacts::material_names(&ck, raw)?;
     let (particles, ibm) =
-        super::particles::particles(raw, &grid, file, &names, raw.contacts.is_some())?;
-    let contacts = super::contacts::contacts(&ck, raw, &grid, &particles, gravity, names)?;
+        super::particles::particles(raw, &grid, file, &names, raw.contacts.is_some(), true)?;
+    let cutoff = 2.0 * grid.spacing[0];
+    let contacts = super::contacts::contacts(&ck, raw, &grid, &particles, gravity, names, cutoff)?;
     let stream = super::stream::stream(&ck, raw.stream.as_ref(), &grid, &particles)?;
     let moving_wall = grid
         .boundaries
@@ -294,7 +285,33 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
     })
 }
 
-fn boundaries(ck: &Checker, raw: Option<&RawBoundaries>) -> Result<[[Boundary; 2]; 3], CaseError> {
+pub(super) fn output_control(
+    ck: &Checker,
+    raw: Option<&RawOutput>,
+) -> Result<OutputControl, CaseError> {
+    let output_raw = raw.cloned().unwrap_or_default();
+    let fields_interval = output_raw.fields_interval.unwrap_or(0.0);
+    if !(fields_interval.is_finite() && fields_interval >= 0.0) {
+        return Err(ck.invalid(
+            "output.fields_interval",
+            "be ≥ 0 (s; 0 = initial and final only)",
+            fields_interval,
+        ));
+    }
+    Ok(OutputControl {
+        series_every: ck.count(
+            "output.series_every",
+            output_raw.series_every.unwrap_or(10),
+            1,
+        )?,
+        fields_interval,
+    })
+}
+
+pub(super) fn boundaries(
+    ck: &Checker,
+    raw: Option<&RawBoundaries>,
+) -> Result<[[Boundary; 2]; 3], CaseError> {
     let raw = raw.ok_or_else(|| {
         ck.missing(
             "boundary",
@@ -403,7 +420,7 @@ fn boundary(
     Ok(Boundary::Wall { velocity })
 }
 
-fn time_control(ck: &Checker, raw: Option<&RawTime>) -> Result<TimeControl, CaseError> {
+pub(super) fn time_control(ck: &Checker, raw: Option<&RawTime>) -> Result<TimeControl, CaseError> {
     let raw = raw.ok_or_else(|| ck.missing("time", "a [time] table with end_time or steps"))?;
     let stop = match (raw.end_time, raw.steps) {
         (Some(_), Some(_)) => {

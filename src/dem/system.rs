@@ -119,9 +119,25 @@ pub struct Dem {
     wall_springs: Vec<Vector3<f64>>,
     /// $\mathbf F_c$ at the current positions, once evaluated.
     loads: Option<Vec<ContactLoad>>,
+    /// Buffers reused from step to step (no allocation in a step once they have grown).
+    work: Workspace,
+}
+
+/// The buffers of one evaluation.
+#[derive(Debug, Clone, Default)]
+struct Workspace {
+    centres: Vec<Vector3<f64>>,
+    radii: Vec<f64>,
+    /// The velocities the dampers see.
+    damping: Vec<Velocities>,
+    results: Vec<Option<PairResult>>,
+    /// The spent loads (their storage is reused), and the springs of the pairs in contact.
+    loads: Vec<ContactLoad>,
+    springs: Vec<((u32, u32), Vector3<f64>)>,
 }
 
 /// A touching pair's result.
+#[derive(Debug, Clone, Copy)]
 struct PairResult {
     pair: (u32, u32),
     /// In contact (else only lubricated).
@@ -133,7 +149,7 @@ struct PairResult {
 }
 
 /// A sphere's velocity and spin.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, Default)]
 struct Velocities {
     linear: Vector3<f64>,
     angular: Vector3<f64>,
@@ -175,6 +191,7 @@ impl Dem {
             domain,
             pair_springs: Vec::new(),
             loads: None,
+            work: Workspace::default(),
         }
     }
 
@@ -229,120 +246,148 @@ impl Dem {
         shortest / self.settings.steps_per_collision
     }
 
-    /// Evaluates $\mathbf F_c$ at the current positions, the dampers at the `damping`
-    /// velocities, and advances the tangential springs by the displacement over `dt` at the
-    /// spheres' current velocities.
+    /// Refreshes the neighbour list for the current positions.
+    fn update_neighbours(&mut self, particles: &[Particle]) {
+        let work = &mut self.work;
+        work.centres.clear();
+        work.centres.extend(particles.iter().map(|p| p.position));
+        work.radii.clear();
+        work.radii.extend(particles.iter().map(Particle::radius));
+        self.neighbours
+            .update(&self.domain, &work.centres, &work.radii);
+    }
+
+    /// Evaluates $\mathbf F_c$ at the current positions, the dampers at the velocities in
+    /// `work.damping`, and advances the tangential springs by the displacement over `dt` at
+    /// the spheres' current velocities.
     fn evaluate(
         &mut self,
         particles: &[Particle],
-        damping: &[Velocities],
         dt: f64,
         lubricant: Option<&Lubricant>,
     ) -> Vec<ContactLoad> {
-        let centres: Vec<Vector3<f64>> = particles.iter().map(|p| p.position).collect();
-        let radii: Vec<f64> = particles.iter().map(Particle::radius).collect();
-        self.neighbours.update(&self.domain, &centres, &radii);
+        self.update_neighbours(particles);
+        let mut work = std::mem::take(&mut self.work);
         let this = &*self;
-        let results: Vec<PairResult> = self
-            .neighbours
+        let damping = &work.damping;
+        self.neighbours
             .pairs
             .par_iter()
-            .filter_map(|&(i, j)| {
-                let (a, b) = (&particles[i as usize], &particles[j as usize]);
-                let d = this.domain.minimum_image(a.position - b.position);
-                let distance = d.norm();
-                let overlap = a.radius() + b.radius() - distance;
-                let n = d / distance;
-                let (da, db) = (&damping[i as usize], &damping[j as usize]);
-                if overlap <= 0.0 {
-                    let lubricant = lubricant?;
-                    let gap = -overlap;
-                    let middle = b.position + d - n * (a.radius() + 0.5 * gap);
-                    let pair = this.pair_constants(particles, i as usize, j as usize);
-                    let force = lubricant.settings.force(
-                        (lubricant.viscosity)(&middle),
-                        pair.radius,
-                        gap,
-                        (da.linear - db.linear).dot(&n),
-                    );
-                    return (force != 0.0).then(|| PairResult {
-                        pair: (i, j),
-                        touching: false,
-                        spring: Vector3::zeros(),
-                        force: n * force,
-                        torque_i: Vector3::zeros(),
-                        torque_j: Vector3::zeros(),
-                    });
-                }
-                let (lever_i, lever_j) = (
-                    -n * (a.radius() - 0.5 * overlap),
-                    n * (b.radius() - 0.5 * overlap),
-                );
-                let touch = Touch {
-                    overlap,
-                    normal: n,
-                    relative_velocity: da.at(&lever_i) - db.at(&lever_j),
-                    displacement: dt
-                        * (Velocities::of(a).at(&lever_i) - Velocities::of(b).at(&lever_j)),
-                    relative_spin: da.angular - db.angular,
-                };
-                let mut spring = this
-                    .pair_springs
-                    .binary_search_by_key(&(i, j), |s| s.0)
-                    .map_or(Vector3::zeros(), |k| this.pair_springs[k].1);
-                let pair = this.pair_constants(particles, i as usize, j as usize);
-                let f = contact_force(&pair, &touch, &mut spring);
-                Some(PairResult {
-                    pair: (i, j),
-                    touching: true,
-                    spring,
-                    force: f.force,
-                    torque_i: lever_i.cross(&f.tangential) + f.rolling_torque,
-                    torque_j: lever_j.cross(&(-f.tangential)) - f.rolling_torque,
-                })
-            })
-            .collect();
-        let mut loads: Vec<ContactLoad> = self.wall_loads(particles, damping, dt, lubricant);
-        self.pair_springs.clear();
-        for r in results {
+            .map(|&(i, j)| this.pair(particles, damping, i, j, dt, lubricant))
+            .collect_into_vec(&mut work.results);
+        let mut loads = std::mem::take(&mut work.loads);
+        self.wall_loads(particles, &work.damping, dt, lubricant, &mut loads);
+        work.springs.clear();
+        for r in work.results.iter().flatten() {
             let (i, j) = (r.pair.0 as usize, r.pair.1 as usize);
             loads[i].force += r.force;
             loads[i].torque += r.torque_i;
             loads[j].force -= r.force;
             loads[j].torque += r.torque_j;
             if r.touching {
-                self.pair_springs.push((r.pair, r.spring));
+                work.springs.push((r.pair, r.spring));
             }
         }
+        std::mem::swap(&mut self.pair_springs, &mut work.springs);
+        self.work = work;
         loads
     }
 
-    /// The wall part of $\mathbf F_c$, sphere by sphere.
+    /// The load of pair $(i, j)$: a contact, a lubricated gap, or nothing.
+    fn pair(
+        &self,
+        particles: &[Particle],
+        damping: &[Velocities],
+        i: u32,
+        j: u32,
+        dt: f64,
+        lubricant: Option<&Lubricant>,
+    ) -> Option<PairResult> {
+        let (a, b) = (&particles[i as usize], &particles[j as usize]);
+        let d = self.domain.minimum_image(a.position - b.position);
+        let distance = d.norm();
+        let overlap = a.radius() + b.radius() - distance;
+        let n = d / distance;
+        let (da, db) = (&damping[i as usize], &damping[j as usize]);
+        if overlap <= 0.0 {
+            let lubricant = lubricant?;
+            let gap = -overlap;
+            if gap >= lubricant.settings.cutoff {
+                return None;
+            }
+            let middle = b.position + d - n * (a.radius() + 0.5 * gap);
+            let pair = self.pair_constants(particles, i as usize, j as usize);
+            let force = lubricant.settings.force(
+                (lubricant.viscosity)(&middle),
+                pair.radius,
+                gap,
+                (da.linear - db.linear).dot(&n),
+            );
+            return Some(PairResult {
+                pair: (i, j),
+                touching: false,
+                spring: Vector3::zeros(),
+                force: n * force,
+                torque_i: Vector3::zeros(),
+                torque_j: Vector3::zeros(),
+            });
+        }
+        let (lever_i, lever_j) = (
+            -n * (a.radius() - 0.5 * overlap),
+            n * (b.radius() - 0.5 * overlap),
+        );
+        let touch = Touch {
+            overlap,
+            normal: n,
+            relative_velocity: da.at(&lever_i) - db.at(&lever_j),
+            displacement: dt * (Velocities::of(a).at(&lever_i) - Velocities::of(b).at(&lever_j)),
+            relative_spin: da.angular - db.angular,
+        };
+        let mut spring = self
+            .pair_springs
+            .binary_search_by_key(&(i, j), |s| s.0)
+            .map_or(Vector3::zeros(), |k| self.pair_springs[k].1);
+        let pair = self.pair_constants(particles, i as usize, j as usize);
+        let f = contact_force(&pair, &touch, &mut spring);
+        Some(PairResult {
+            pair: (i, j),
+            touching: true,
+            spring,
+            force: f.force,
+            torque_i: lever_i.cross(&f.tangential) + f.rolling_torque,
+            torque_j: lever_j.cross(&(-f.tangential)) - f.rolling_torque,
+        })
+    }
+
+    /// The wall part of $\mathbf F_c$, sphere by sphere, into `loads` (resized).
     fn wall_loads(
         &mut self,
         particles: &[Particle],
         damping: &[Velocities],
         dt: f64,
         lubricant: Option<&Lubricant>,
-    ) -> Vec<ContactLoad> {
+        loads: &mut Vec<ContactLoad>,
+    ) {
+        loads.clear();
+        loads.resize(particles.len(), ContactLoad::default());
         let walls = self.walls.len();
         if walls == 0 {
-            return vec![ContactLoad::default(); particles.len()];
+            return;
         }
         let mut springs = std::mem::take(&mut self.wall_springs);
         let this = &*self;
-        let loads = springs
-            .par_chunks_mut(walls)
+        loads
+            .par_iter_mut()
+            .zip(springs.par_chunks_mut(walls))
             .zip(particles.par_iter().zip(damping))
-            .map(|(springs, (p, damp))| {
-                let mut load = ContactLoad::default();
+            .for_each(|((load, springs), (p, damp))| {
                 for (wall, spring) in this.walls.iter().zip(springs.iter_mut()) {
                     let at = wall.locate(&p.position);
                     let overlap = p.radius() - at.distance;
                     if overlap <= 0.0 {
                         *spring = Vector3::zeros();
-                        if let Some(lubricant) = lubricant {
-                            let gap = -overlap;
+                        let gap = -overlap;
+                        if let Some(lubricant) = lubricant.filter(|l| gap < l.settings.cutoff) {
                             let middle = p.position - at.normal * (p.radius() + 0.5 * gap);
                             let radius = this.wall_constants(p, wall).radius;
                             let rate = (damp.linear - wall.velocity).dot(&at.normal);
@@ -369,11 +414,8 @@ impl Dem {
                     load.force += f.force;
                     load.torque += lever.cross(&f.tangential) + f.rolling_torque;
                 }
-                load
-            })
-            .collect();
+            });
         self.wall_springs = springs;
-        loads
     }
 
     /// One velocity-Verlet step of `dt` under the contacts (and the `lubricant`'s correction,
@@ -403,10 +445,13 @@ impl Dem {
         });
         // The dampers see the end-of-step velocities, predicted with the old accelerations:
         // with the half-step ones the dissipation would be only first order in Δt.
-        let mut predicted: Vec<Particle> = particles.to_vec();
-        kick(&mut predicted, &loads, external, g, 0.5 * dt);
-        let damping: Vec<Velocities> = predicted.iter().map(Velocities::of).collect();
-        let loads = self.evaluate(particles, &damping, dt, lubricant);
+        let mut damping = std::mem::take(&mut self.work.damping);
+        damping.clear();
+        damping.extend(particles.iter().map(Velocities::of));
+        predict(&mut damping, particles, &loads, external, g, 0.5 * dt);
+        self.work.damping = damping;
+        self.work.loads = loads;
+        let loads = self.evaluate(particles, dt, lubricant);
         kick(particles, &loads, external, g, 0.5 * dt);
         self.loads = Some(loads);
     }
@@ -436,9 +481,7 @@ impl Dem {
     /// The lubrication's stable step over the gaps that may close below its cut-off within
     /// the skin, each at the apparent viscosity in its middle now [s].
     fn lubrication_step(&mut self, particles: &[Particle], lubricant: &Lubricant) -> f64 {
-        let centres: Vec<Vector3<f64>> = particles.iter().map(|p| p.position).collect();
-        let radii: Vec<f64> = particles.iter().map(Particle::radius).collect();
-        self.neighbours.update(&self.domain, &centres, &radii);
+        self.update_neighbours(particles);
         let reach = lubricant.settings.cutoff + self.settings.skin;
         let this = &*self;
         let pairs = self
@@ -482,8 +525,11 @@ impl Dem {
     }
 
     fn evaluate_now(&mut self, particles: &[Particle]) -> Vec<ContactLoad> {
-        let now: Vec<Velocities> = particles.iter().map(Velocities::of).collect();
-        self.evaluate(particles, &now, 0.0, None)
+        self.work.damping.clear();
+        self.work
+            .damping
+            .extend(particles.iter().map(Velocities::of));
+        self.evaluate(particles, 0.0, None)
     }
 
     /// The current contact loads (evaluated now if no step has been taken).
@@ -558,6 +604,43 @@ impl Dem {
     }
 }
 
+/// The velocities `kick` would give, written into `velocities` (which hold the current ones).
+fn predict(
+    velocities: &mut [Velocities],
+    particles: &[Particle],
+    contact: &[ContactLoad],
+    external: &[HydrodynamicLoad],
+    g: Vector3<f64>,
+    tau: f64,
+) {
+    velocities
+        .par_iter_mut()
+        .zip(particles.par_iter().zip(contact.par_iter()))
+        .enumerate()
+        .for_each(|(i, (v, (p, c)))| {
+            if p.motion == Motion::Free {
+                let (dv, dw) = increments(p, c, external.get(i), g, tau);
+                v.linear += dv;
+                v.angular += dw;
+            }
+        });
+}
+
+/// $\tau(\mathbf F/m + \mathbf g)$ and $\tau\mathbf T/J$ of one sphere.
+fn increments(
+    p: &Particle,
+    c: &ContactLoad,
+    external: Option<&HydrodynamicLoad>,
+    g: Vector3<f64>,
+    tau: f64,
+) -> (Vector3<f64>, Vector3<f64>) {
+    let (m, j) = inertia(p);
+    let (force, torque) = external.map_or((c.force, c.torque), |e| {
+        (c.force + e.force, c.torque + e.torque)
+    });
+    (tau * (force / m + g), tau * torque / j)
+}
+
 /// $\mathbf U \mathrel{+}= \tau(\mathbf F/m + \mathbf g)$, $\boldsymbol\Omega \mathrel{+}=
 /// \tau\mathbf T/J$ for the free spheres.
 fn kick(
@@ -572,14 +655,10 @@ fn kick(
         .zip(contact.par_iter())
         .enumerate()
         .for_each(|(i, (p, c))| {
-            if p.motion != Motion::Free {
-                return;
+            if p.motion == Motion::Free {
+                let (dv, dw) = increments(p, c, external.get(i), g, tau);
+                p.velocity += dv;
+                p.angular_velocity += dw;
             }
-            let (m, j) = inertia(p);
-            let (force, torque) = external.get(i).map_or((c.force, c.torque), |e| {
-                (c.force + e.force, c.torque + e.torque)
-            });
-            p.velocity += tau * (force / m + g);
-            p.angular_velocity += tau * torque / j;
         });
 }

@@ -1,10 +1,12 @@
 //! `particles.csv`: one row per sphere per time-series step, in tidy (long) form.
 
 use super::series::CsvRow;
+use crate::particles::{HydrodynamicLoad, Particle};
 use serde::Serialize;
 
-/// The state of one sphere and the fluid's load on it. SI units; the force is the whole
-/// traction of the fluid on the surface, buoyancy included; the torque is about the centre.
+/// The state of one sphere and the load on it. SI units; in a fluid run the load is the whole
+/// traction of the fluid on the surface, buoyancy included, in a DEM-only run the contact load;
+/// the torque is about the centre.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ParticleRow {
     pub step: u64,
@@ -32,6 +34,32 @@ pub struct ParticleRow {
     pub tx: f64,
     pub ty: f64,
     pub tz: f64,
+}
+
+impl ParticleRow {
+    /// Sphere `index` at `step` and `time`, with `load` on it.
+    pub fn of(step: u64, time: f64, index: usize, p: &Particle, load: &HydrodynamicLoad) -> Self {
+        ParticleRow {
+            step,
+            time,
+            particle: index,
+            x: p.position.x,
+            y: p.position.y,
+            z: p.position.z,
+            u: p.velocity.x,
+            v: p.velocity.y,
+            w: p.velocity.z,
+            omega_x: p.angular_velocity.x,
+            omega_y: p.angular_velocity.y,
+            omega_z: p.angular_velocity.z,
+            fx: load.force.x,
+            fy: load.force.y,
+            fz: load.force.z,
+            tx: load.torque.x,
+            ty: load.torque.y,
+            tz: load.torque.z,
+        }
+    }
 }
 
 impl CsvRow for ParticleRow {

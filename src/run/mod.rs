@@ -13,8 +13,10 @@
 //! [`RunError::Contact`]; with them, an overlap deeper than [`MAX_OVERLAP`] of a radius ends it
 //! with [`RunError::Overlap`].
 
+mod dem_only;
 mod snapshot;
 
+pub use dem_only::run_dem_case;
 pub use snapshot::{write_fields, Snapshots};
 
 use crate::config::{Case, CaseError, StepControl, StopControl};
@@ -79,6 +81,12 @@ pub enum RunError {
         step: u64,
         time: f64,
         overlap: Overlap,
+    },
+    #[error("diverged at step {step} (t = {time:.6e} s): particle {particle} has a non-finite position or velocity; the step is too long for the contacts (state written to the fields)")]
+    DemDiverged {
+        step: u64,
+        time: f64,
+        particle: usize,
     },
 }
 
@@ -360,26 +368,7 @@ impl Observer {
         }
         series.push(row);
         for (i, (p, load)) in sim.particles.iter().zip(&sim.loads).enumerate() {
-            particles.push(ParticleRow {
-                step: state.step,
-                time: state.time,
-                particle: i,
-                x: p.position.x,
-                y: p.position.y,
-                z: p.position.z,
-                u: p.velocity.x,
-                v: p.velocity.y,
-                w: p.velocity.z,
-                omega_x: p.angular_velocity.x,
-                omega_y: p.angular_velocity.y,
-                omega_z: p.angular_velocity.z,
-                fx: load.force.x,
-                fy: load.force.y,
-                fz: load.force.z,
-                tx: load.torque.x,
-                ty: load.torque.y,
-                tz: load.torque.z,
-            });
+            particles.push(ParticleRow::of(state.step, state.time, i, p, load));
         }
     }
 }

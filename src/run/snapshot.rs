@@ -57,16 +57,45 @@ impl Snapshots {
             file: relative,
         });
         if !particles.is_empty() {
-            let relative = format!("fields/particles_{:08}.vtp", state.step);
-            write_particles(&self.folder.join(&relative), particles, loads)?;
-            self.entries.push(PvdEntry {
-                time: state.time,
-                part: 1,
-                file: relative,
-            });
+            self.push_particles(state.step, state.time, 1, particles, loads)?;
         }
         self.last_step = Some(state.step);
         write_pvd(&self.folder.join("fields.pvd"), &self.entries)
+    }
+
+    /// Writes the spheres alone (a DEM-only run, part 0) and rewrites the index, unless this
+    /// step is already written.
+    pub fn write_spheres(
+        &mut self,
+        step: u64,
+        time: f64,
+        particles: &[Particle],
+        loads: &[HydrodynamicLoad],
+    ) -> std::io::Result<()> {
+        if self.last_step == Some(step) {
+            return Ok(());
+        }
+        self.push_particles(step, time, 0, particles, loads)?;
+        self.last_step = Some(step);
+        write_pvd(&self.folder.join("fields.pvd"), &self.entries)
+    }
+
+    fn push_particles(
+        &mut self,
+        step: u64,
+        time: f64,
+        part: usize,
+        particles: &[Particle],
+        loads: &[HydrodynamicLoad],
+    ) -> std::io::Result<()> {
+        let relative = format!("fields/particles_{step:08}.vtp");
+        write_particles(&self.folder.join(&relative), particles, loads)?;
+        self.entries.push(PvdEntry {
+            time,
+            part,
+            file: relative,
+        });
+        Ok(())
     }
 }
 

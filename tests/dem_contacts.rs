@@ -270,7 +270,7 @@ fn sphere_volume_in_slab(z: f64, r: f64, lo: f64, hi: f64) -> f64 {
 /// 1000 spheres poured onto a floor (periodic sideways, d = 1 mm, E = 10⁷ Pa, e = 0.5,
 /// μ_f = 0.5) come to rest as a random packing: the solid fraction of the bed's interior, away
 /// from the floor and the free surface, lies in the random-packing range 0.55–0.64 (measured
-/// 0.5957 between 2d and 3d below the top centre, at rest after 0.33 s).
+/// 0.5950 between 2d and 3d below the top centre, at rest after 0.30 s).
 #[test]
 fn a_poured_packing_of_1000_spheres_comes_to_rest_in_the_random_packing_range() {
     let d = 2.0 * RADIUS;

@@ -1,8 +1,13 @@
 //! `settle bench`: performance figures (never asserted in tests).
 
 use super::{with_threads, Failure};
-use crate::bench::{bench_fluid, bench_ibm, bench_yield_stress, FluidBench, IbmBench};
+use crate::bench::{
+    bench_dem, bench_fluid, bench_ibm, bench_yield_stress, liggghts_case, DemBench, FluidBench,
+    IbmBench,
+};
+use crate::io::write_atomic;
 use clap::{Args, Subcommand};
+use std::path::PathBuf;
 
 #[derive(Debug, Subcommand)]
 pub enum BenchCommand {
@@ -23,6 +28,34 @@ pub enum BenchCommand {
         after_help = "Examples:\n  settle bench ibm\n  settle bench ibm --particles 64 --steps 3 --threads 2 --json\n\nWithout --threads it runs with 1 thread and with all cores."
     )]
     Ibm(IbmArgs),
+    /// Time the contact model (Hertz–Mindlin, velocity Verlet) on a poured packing, in
+    /// particle-steps per second; optionally write the same case for LIGGGHTS.
+    #[command(
+        after_help = "Examples:\n  settle bench dem\n  settle bench dem --particles 2000 --steps 1000 --threads 2 --json\n  settle bench dem --liggghts bench/liggghts   (then: cd bench/liggghts && liggghts -in in.bench)\n\nWithout --threads it runs with 1 thread and with all cores."
+    )]
+    Dem(DemArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct DemArgs {
+    /// Spheres in the pour.
+    #[arg(long, default_value_t = 10_000)]
+    pub particles: usize,
+    /// Timed steps.
+    #[arg(long, default_value_t = 5_000, value_parser = clap::value_parser!(u32).range(1..))]
+    pub steps: u32,
+    /// Untimed steps before them (20 000 steps, 0.1 s: the pour has landed and packs).
+    #[arg(long, default_value_t = 20_000)]
+    pub warmup: u32,
+    /// Worker threads [default: 1 and all cores].
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
+    pub threads: Option<u16>,
+    /// Also write the same case for LIGGGHTS 3.8 into this folder (in.bench, bench.data).
+    #[arg(long)]
+    pub liggghts: Option<PathBuf>,
+    /// Print the results as JSON.
+    #[arg(long)]
+    pub json: bool,
 }
 
 #[derive(Debug, Args)]
@@ -84,6 +117,7 @@ pub fn run(command: BenchCommand) -> Result<(), Failure> {
         BenchCommand::Fluid(args) => args,
         BenchCommand::YieldStress(args) => return run_yield_stress(args),
         BenchCommand::Ibm(args) => return run_ibm(args),
+        BenchCommand::Dem(args) => return run_dem(args),
     };
     let mut results: Vec<FluidBench> = Vec::new();
     for threads in thread_counts(args.threads) {
@@ -205,6 +239,51 @@ fn run_ibm(args: IbmArgs) -> Result<(), Failure> {
             }
             results.push(result);
         }
+    }
+    if args.json {
+        print_json(&results);
+    }
+    Ok(())
+}
+
+fn run_dem(args: DemArgs) -> Result<(), Failure> {
+    let (steps, warmup) = (args.steps as usize, args.warmup as usize);
+    if let Some(folder) = &args.liggghts {
+        let (input, data) =
+            liggghts_case(args.particles, steps, warmup).map_err(Failure::bad_input)?;
+        std::fs::create_dir_all(folder)
+            .map_err(|e| Failure::failed(format!("cannot create {}: {e}", folder.display())))?;
+        for (name, text) in [("in.bench", input), ("bench.data", data)] {
+            let path = folder.join(name);
+            write_atomic(&path, text.as_bytes())
+                .map_err(|e| Failure::failed(format!("cannot write {}: {e}", path.display())))?;
+        }
+        if !args.json {
+            println!(
+                "LIGGGHTS case written to {} (run: liggghts -in in.bench there)",
+                folder.display()
+            );
+        }
+    }
+    let mut results: Vec<DemBench> = Vec::new();
+    for threads in thread_counts(args.threads) {
+        let result = with_threads(Some(threads), || bench_dem(args.particles, steps, warmup))?
+            .map_err(Failure::bad_input)?;
+        if !args.json {
+            println!(
+                "dem pour of {n} spheres, {t} thread(s): {rate:.3e} particle-steps/s ({ns:.0} ns per particle-step), {s:.2} s for {steps} steps of {dt:.3e} s after {warmup} warm-up steps, {c:.2} contacts per sphere at the end, {b} neighbour builds",
+                n = result.particles,
+                t = result.threads,
+                rate = result.particle_steps_per_second,
+                ns = 1e9 / result.particle_steps_per_second,
+                s = result.seconds,
+                steps = result.steps,
+                dt = result.dt,
+                c = result.contacts_per_particle,
+                b = result.neighbour_builds,
+            );
+        }
+        results.push(result);
     }
     if args.json {
         print_json(&results);

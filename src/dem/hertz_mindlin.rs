@@ -28,7 +28,8 @@
 //! - **Sliding.** When the trial $|\mathbf F_t|$ exceeds the Coulomb limit, $\mathbf F_t$ is
 //!   scaled down to it and the spring is reset so that spring and damper together give the
 //!   capped force, $\boldsymbol\xi = -(\mathbf F_t + \gamma_t\mathbf v_t)/S_t$ (so sliding
-//!   stores no more than the limit, and the spring unloads from there).
+//!   stores no more than the limit, and the spring unloads from there). Without normal load
+//!   (no friction, or the damper pulling at the end of a contact) the spring is released.
 //! - **End of contact.** A contact ends when $\delta \le 0$; its $\boldsymbol\xi$ is dropped.
 //! - **Rolling resistance** (optional, constant directional torque): $\mathbf T_r =
 //!   -\mu_r R^*\,(\mathbf F_n\cdot\mathbf n)\,\hat{\boldsymbol\omega}_\text{rel}$ on $i$, with
@@ -90,24 +91,34 @@ pub fn contact_force(pair: &PairConstants, touch: &Touch, xi: &mut Vector3<f64>)
     let delta = touch.overlap;
     let root = (pair.radius * delta).sqrt();
     let (s_n, s_t) = (2.0 * pair.young * root, 8.0 * pair.shear * root);
+    // γ = −2√(5/6) β √(S m*), with √(S_t m*) = √(S_n m*) √(4G*/E*).
     let gamma_n = -damping_factor() * pair.beta * (s_n * pair.mass).sqrt();
-    let gamma_t = -damping_factor() * pair.beta * (s_t * pair.mass).sqrt();
+    let gamma_t = gamma_n * (4.0 * pair.shear / pair.young).sqrt();
     let v_n = touch.relative_velocity.dot(&n);
     let v_t = touch.relative_velocity - n * v_n;
     let normal_magnitude = 4.0 / 3.0 * pair.young * root * delta - gamma_n * v_n;
 
     let slip = touch.displacement - n * touch.displacement.dot(&n);
+    let limit = pair.friction * normal_magnitude.max(0.0);
+    if limit == 0.0 {
+        // Frictionless (or a pulling damper at the end of a contact): no tangential load.
+        *xi = Vector3::zeros();
+        return ContactForce {
+            force: n * normal_magnitude,
+            tangential: Vector3::zeros(),
+            rolling_torque: Vector3::zeros(),
+        };
+    }
     *xi = rotate_into_plane(xi, &n) + slip;
     let mut tangential = -s_t * *xi - gamma_t * v_t;
-    let limit = pair.friction * normal_magnitude.max(0.0);
     let trial = tangential.norm();
     if trial > limit {
         tangential *= if trial > 0.0 { limit / trial } else { 0.0 };
         *xi = -(tangential + gamma_t * v_t) / s_t;
     }
-    let spin = touch.relative_spin.norm();
+    let spin = touch.relative_spin.norm_squared();
     let rolling_torque = if pair.rolling_friction > 0.0 && spin > 0.0 {
-        -pair.rolling_friction * pair.radius * normal_magnitude.max(0.0) / spin
+        -pair.rolling_friction * pair.radius * normal_magnitude.max(0.0) / spin.sqrt()
             * touch.relative_spin
     } else {
         Vector3::zeros()

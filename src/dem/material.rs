@@ -76,47 +76,74 @@ pub struct PairConstants {
     pub rolling_friction: f64,
 }
 
-/// $E/(1-\nu^2)$'s inverse and $E/(2(2-\nu)(1+\nu))$'s inverse: one side's compliances.
+/// The constants of a pair that depend only on the two materials (computed once per pair of
+/// materials; the contact law's costliest constants).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Mixture {
+    /// $E^*$ [Pa].
+    pub young: f64,
+    /// $G^*$ [Pa].
+    pub shear: f64,
+    pub beta: f64,
+    pub friction: f64,
+    pub rolling_friction: f64,
+}
+
+/// One side's compliances, $(1-\nu^2)/E$ and $2(2-\nu)(1+\nu)/E$.
 fn compliances(m: &Material) -> (f64, f64) {
     let (e, nu) = (m.young_modulus, m.poisson_ratio);
     ((1.0 - nu * nu) / e, 2.0 * (2.0 - nu) * (1.0 + nu) / e)
 }
 
+impl Mixture {
+    pub fn of(a: &Material, b: &Material) -> Self {
+        let (ca, cb) = (compliances(a), compliances(b));
+        Mixture {
+            young: 1.0 / (ca.0 + cb.0),
+            shear: 1.0 / (ca.1 + cb.1),
+            beta: damping_ratio((a.restitution * b.restitution).sqrt()),
+            friction: (a.friction * b.friction).sqrt(),
+            rolling_friction: (a.rolling_friction * b.rolling_friction).sqrt(),
+        }
+    }
+}
+
 impl PairConstants {
     /// Sphere $i$ (radius, mass, material) against sphere $j$.
     pub fn spheres(a: (f64, f64, &Material), b: (f64, f64, &Material)) -> Self {
-        let (ca, cb) = (compliances(a.2), compliances(b.2));
-        Self::build(
-            a.0 * b.0 / (a.0 + b.0),
-            a.1 * b.1 / (a.1 + b.1),
-            (ca.0 + cb.0, ca.1 + cb.1),
-            a.2,
-            b.2,
-        )
+        Self::sphere_pair(&Mixture::of(a.2, b.2), (a.0, a.1), (b.0, b.1))
+    }
+
+    /// Spheres of (radius, mass) `a` and `b` of materials mixing as `mixture`.
+    pub fn sphere_pair(mixture: &Mixture, a: (f64, f64), b: (f64, f64)) -> Self {
+        Self::with(mixture, a.0 * b.0 / (a.0 + b.0), a.1 * b.1 / (a.1 + b.1))
     }
 
     /// A sphere against a wall of `material`; `curvature` is the wall's $1/R_c$ seen from the
     /// sphere (0 for a plane, positive for the inside of a pipe).
     pub fn wall(sphere: (f64, f64, &Material), material: &Material, curvature: f64) -> Self {
-        let (ca, cb) = (compliances(sphere.2), compliances(material));
-        Self::build(
-            1.0 / (1.0 / sphere.0 - curvature),
-            sphere.1,
-            (ca.0 + cb.0, ca.1 + cb.1),
-            sphere.2,
-            material,
+        Self::sphere_wall(
+            &Mixture::of(sphere.2, material),
+            (sphere.0, sphere.1),
+            curvature,
         )
     }
 
-    fn build(radius: f64, mass: f64, compliance: (f64, f64), a: &Material, b: &Material) -> Self {
+    /// A sphere of (radius, mass) against a wall of `curvature`, the materials mixing as
+    /// `mixture`.
+    pub fn sphere_wall(mixture: &Mixture, sphere: (f64, f64), curvature: f64) -> Self {
+        Self::with(mixture, 1.0 / (1.0 / sphere.0 - curvature), sphere.1)
+    }
+
+    fn with(mixture: &Mixture, radius: f64, mass: f64) -> Self {
         PairConstants {
             radius,
             mass,
-            young: 1.0 / compliance.0,
-            shear: 1.0 / compliance.1,
-            beta: damping_ratio((a.restitution * b.restitution).sqrt()),
-            friction: (a.friction * b.friction).sqrt(),
-            rolling_friction: (a.rolling_friction * b.rolling_friction).sqrt(),
+            young: mixture.young,
+            shear: mixture.shear,
+            beta: mixture.beta,
+            friction: mixture.friction,
+            rolling_friction: mixture.rolling_friction,
         }
     }
 

@@ -19,11 +19,21 @@ pub struct Domain {
 }
 
 impl Domain {
-    /// The nearest periodic image of the separation `delta`.
+    /// The nearest periodic image of the separation `delta` (one shift by a box length covers
+    /// centres inside the box; farther ones are rounded).
+    #[inline]
     pub fn minimum_image(&self, mut delta: Vector3<f64>) -> Vector3<f64> {
         for a in 0..3 {
             if self.periodic[a] {
-                delta[a] -= self.length[a] * (delta[a] / self.length[a]).round();
+                let (l, half) = (self.length[a], 0.5 * self.length[a]);
+                if delta[a] > half {
+                    delta[a] -= l;
+                } else if delta[a] < -half {
+                    delta[a] += l;
+                }
+                if delta[a].abs() > half {
+                    delta[a] -= l * (delta[a] / l).round();
+                }
             }
         }
         delta
@@ -65,19 +75,26 @@ impl NeighbourList {
     }
 
     /// Rebuilds the list if a sphere moved more than half the skin since the last build (or the
-    /// number of spheres changed); returns whether it did.
-    pub fn update(&mut self, domain: &Domain, centres: &[Vector3<f64>], radii: &[f64]) -> bool {
-        let limit = 0.5 * self.skin;
+    /// number of spheres changed); returns the previous list if it did.
+    pub fn update(
+        &mut self,
+        domain: &Domain,
+        centres: &[Vector3<f64>],
+        radii: &[f64],
+    ) -> Option<Vec<(u32, u32)>> {
+        let limit = (0.5 * self.skin).powi(2);
         let stale = self.reference.len() != centres.len()
             || self
                 .reference
                 .par_iter()
                 .zip(centres)
-                .any(|(then, now)| domain.minimum_image(now - then).norm() > limit);
-        if stale {
+                .with_min_len(1024)
+                .any(|(then, now)| domain.minimum_image(now - then).norm_squared() > limit);
+        stale.then(|| {
+            let previous = std::mem::take(&mut self.pairs);
             self.build(domain, centres, radii);
-        }
-        stale
+            previous
+        })
     }
 
     fn build(&mut self, domain: &Domain, centres: &[Vector3<f64>], radii: &[f64]) {
@@ -197,16 +214,16 @@ mod tests {
             .collect();
         let r: Vec<f64> = (0..n).map(|i| if i % 5 == 0 { 0.4 } else { 0.1 }).collect();
         let mut list = NeighbourList::new(0.05);
-        assert!(list.update(&domain, &x, &r));
+        assert!(list.update(&domain, &x, &r).is_some());
         let expected = brute_force(&domain, &x, &r, 0.05);
         assert!(expected.len() > 100);
         assert_eq!(list.pairs, expected);
         // A small move keeps the list; a move past half the skin rebuilds it.
         let mut moved = x.clone();
         moved[3].x += 0.02;
-        assert!(!list.update(&domain, &moved, &r));
+        assert!(list.update(&domain, &moved, &r).is_none());
         moved[3].x += 0.01;
-        assert!(list.update(&domain, &moved, &r));
+        assert_eq!(list.update(&domain, &moved, &r), Some(expected));
     }
 
     #[test]

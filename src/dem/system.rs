@@ -25,12 +25,15 @@
 
 use super::hertz_mindlin::{contact_force, normal_energy, Touch};
 use super::lubrication::Lubricant;
-use super::material::{Material, PairConstants};
+use super::material::{Material, Mixture, PairConstants};
 use super::neighbours::{Domain, NeighbourList};
 use super::walls::Wall;
 use crate::particles::{HydrodynamicLoad, Motion, Particle};
 use nalgebra::{UnitQuaternion, Vector3};
 use rayon::prelude::*;
+
+/// Fewest items a parallel task takes (smaller loops run on one thread).
+const MIN_CHUNK: usize = 512;
 
 /// Default sub-steps per Hertz contact time.
 pub const DEFAULT_STEPS_PER_COLLISION: f64 = 20.0;
@@ -112,9 +115,13 @@ pub struct Dem {
     pub materials: Vec<Material>,
     pub walls: Vec<Wall>,
     pub domain: Domain,
+    /// The constants of each pair of materials, `mixtures[a * n + b]`.
+    mixtures: Vec<Mixture>,
     neighbours: NeighbourList,
-    /// Tangential springs of the touching pairs, sorted by pair.
-    pair_springs: Vec<((u32, u32), Vector3<f64>)>,
+    /// Tangential spring of each listed pair (zero when apart), aligned with its pairs.
+    pair_springs: Vec<Vector3<f64>>,
+    /// Pairs in contact after the last evaluation.
+    touching: usize,
     /// Tangential spring of each sphere on each wall (zero when apart).
     wall_springs: Vec<Vector3<f64>>,
     /// $\mathbf F_c$ at the current positions, once evaluated.
@@ -131,18 +138,25 @@ struct Workspace {
     /// The velocities the dampers see.
     damping: Vec<Velocities>,
     results: Vec<Option<PairResult>>,
-    /// The spent loads (their storage is reused), and the springs of the pairs in contact.
+    /// The spent loads (their storage is reused).
     loads: Vec<ContactLoad>,
-    springs: Vec<((u32, u32), Vector3<f64>)>,
+    /// The springs carried over a rebuild of the neighbour list.
+    springs: Vec<Vector3<f64>>,
 }
 
-/// A touching pair's result.
+/// The spheres' data the pair loop reads for every listed pair, packed densely (a pair that is
+/// apart then touches two small entries, not two whole `Particle`s).
+struct Compact<'a> {
+    centres: &'a [Vector3<f64>],
+    radii: &'a [f64],
+    damping: &'a [Velocities],
+}
+
+/// A touching (or lubricated) pair's load.
 #[derive(Debug, Clone, Copy)]
 struct PairResult {
-    pair: (u32, u32),
     /// In contact (else only lubricated).
     touching: bool,
-    spring: Vector3<f64>,
     force: Vector3<f64>,
     torque_i: Vector3<f64>,
     torque_j: Vector3<f64>,
@@ -169,6 +183,22 @@ impl Velocities {
     }
 }
 
+/// `q` turned by the rotation vector `theta`. Contact sub-steps turn a sphere by far less than
+/// 0.01 rad, where the series of $\cos(\theta/2)$ and $\sin(\theta/2)/\theta$ to
+/// $O(\theta^4)$ is exact to rounding (and avoids the trigonometry).
+fn turn(q: &UnitQuaternion<f64>, theta: &Vector3<f64>) -> UnitQuaternion<f64> {
+    let t2 = theta.norm_squared();
+    if t2 > 1e-4 {
+        return UnitQuaternion::from_scaled_axis(*theta) * q;
+    }
+    let (w, s) = (
+        1.0 - t2 / 8.0 + t2 * t2 / 384.0,
+        0.5 - t2 / 48.0 + t2 * t2 / 3840.0,
+    );
+    let increment = nalgebra::Quaternion::new(w, s * theta.x, s * theta.y, s * theta.z);
+    UnitQuaternion::new_normalize(increment * q.into_inner())
+}
+
 fn inertia(p: &Particle) -> (f64, f64) {
     (p.mass(), p.moment_of_inertia())
 }
@@ -182,14 +212,20 @@ impl Dem {
         domain: Domain,
         count: usize,
     ) -> Self {
+        let n = materials.len();
+        let mixtures = (0..n * n)
+            .map(|k| Mixture::of(&materials[k / n], &materials[k % n]))
+            .collect();
         Dem {
             neighbours: NeighbourList::new(settings.skin),
             settings,
+            mixtures,
             materials,
             wall_springs: vec![Vector3::zeros(); count * walls.len()],
             walls,
             domain,
             pair_springs: Vec::new(),
+            touching: 0,
             loads: None,
             work: Workspace::default(),
         }
@@ -202,21 +238,26 @@ impl Dem {
 
     /// Pairs in contact after the last load evaluation.
     pub fn contact_count(&self) -> usize {
-        self.pair_springs.len()
+        self.touching
+    }
+
+    fn mixture(&self, a: usize, b: usize) -> &Mixture {
+        &self.mixtures[a * self.materials.len() + b]
     }
 
     fn pair_constants(&self, particles: &[Particle], i: usize, j: usize) -> PairConstants {
         let (a, b) = (&particles[i], &particles[j]);
-        PairConstants::spheres(
-            (a.radius(), a.mass(), &self.materials[a.material]),
-            (b.radius(), b.mass(), &self.materials[b.material]),
+        PairConstants::sphere_pair(
+            self.mixture(a.material, b.material),
+            (a.radius(), a.mass()),
+            (b.radius(), b.mass()),
         )
     }
 
     fn wall_constants(&self, p: &Particle, wall: &Wall) -> PairConstants {
-        PairConstants::wall(
-            (p.radius(), p.mass(), &self.materials[p.material]),
-            &self.materials[wall.material],
+        PairConstants::sphere_wall(
+            self.mixture(p.material, wall.material),
+            (p.radius(), p.mass()),
             wall.curvature(),
         )
     }
@@ -246,15 +287,35 @@ impl Dem {
         shortest / self.settings.steps_per_collision
     }
 
-    /// Refreshes the neighbour list for the current positions.
+    /// Refreshes the neighbour list for the current positions, carrying the springs of the
+    /// pairs that stay listed over a rebuild (both lists are sorted).
     fn update_neighbours(&mut self, particles: &[Particle]) {
         let work = &mut self.work;
         work.centres.clear();
         work.centres.extend(particles.iter().map(|p| p.position));
         work.radii.clear();
         work.radii.extend(particles.iter().map(Particle::radius));
-        self.neighbours
-            .update(&self.domain, &work.centres, &work.radii);
+        let Some(old) = self
+            .neighbours
+            .update(&self.domain, &work.centres, &work.radii)
+        else {
+            return;
+        };
+        let springs = &mut work.springs;
+        springs.clear();
+        let mut k = 0;
+        for pair in &self.neighbours.pairs {
+            while k < old.len() && old[k] < *pair {
+                k += 1;
+            }
+            let carried = k < old.len() && old[k] == *pair;
+            springs.push(if carried {
+                self.pair_springs[k]
+            } else {
+                Vector3::zeros()
+            });
+        }
+        std::mem::swap(&mut self.pair_springs, springs);
     }
 
     /// Evaluates $\mathbf F_c$ at the current positions, the dampers at the velocities in
@@ -268,55 +329,74 @@ impl Dem {
     ) -> Vec<ContactLoad> {
         self.update_neighbours(particles);
         let mut work = std::mem::take(&mut self.work);
+        let mut springs = std::mem::take(&mut self.pair_springs);
         let this = &*self;
-        let damping = &work.damping;
+        let compact = Compact {
+            centres: &work.centres,
+            radii: &work.radii,
+            damping: &work.damping,
+        };
         self.neighbours
             .pairs
             .par_iter()
-            .map(|&(i, j)| this.pair(particles, damping, i, j, dt, lubricant))
+            .zip(springs.par_iter_mut())
+            .with_min_len(MIN_CHUNK)
+            .map(|(&(i, j), spring)| this.pair(particles, &compact, i, j, spring, dt, lubricant))
             .collect_into_vec(&mut work.results);
+        self.pair_springs = springs;
         let mut loads = std::mem::take(&mut work.loads);
         self.wall_loads(particles, &work.damping, dt, lubricant, &mut loads);
-        work.springs.clear();
-        for r in work.results.iter().flatten() {
-            let (i, j) = (r.pair.0 as usize, r.pair.1 as usize);
+        self.touching = 0;
+        for (r, &(i, j)) in work.results.iter().zip(&self.neighbours.pairs) {
+            let Some(r) = r else { continue };
+            let (i, j) = (i as usize, j as usize);
             loads[i].force += r.force;
             loads[i].torque += r.torque_i;
             loads[j].force -= r.force;
             loads[j].torque += r.torque_j;
-            if r.touching {
-                work.springs.push((r.pair, r.spring));
-            }
+            self.touching += usize::from(r.touching);
         }
-        std::mem::swap(&mut self.pair_springs, &mut work.springs);
         self.work = work;
         loads
     }
 
-    /// The load of pair $(i, j)$: a contact, a lubricated gap, or nothing.
+    /// The load of pair $(i, j)$ with tangential spring `spring`: a contact, a lubricated
+    /// gap, or nothing (the spring is reset when apart).
+    #[allow(clippy::too_many_arguments)]
     fn pair(
         &self,
         particles: &[Particle],
-        damping: &[Velocities],
+        compact: &Compact,
         i: u32,
         j: u32,
+        spring: &mut Vector3<f64>,
         dt: f64,
         lubricant: Option<&Lubricant>,
     ) -> Option<PairResult> {
-        let (a, b) = (&particles[i as usize], &particles[j as usize]);
-        let d = self.domain.minimum_image(a.position - b.position);
+        let (i, j) = (i as usize, j as usize);
+        let d = self
+            .domain
+            .minimum_image(compact.centres[i] - compact.centres[j]);
+        let radii = compact.radii[i] + compact.radii[j];
+        let reach = radii + lubricant.map_or(0.0, |l| l.settings.cutoff);
+        if d.norm_squared() >= reach * reach {
+            if *spring != Vector3::zeros() {
+                *spring = Vector3::zeros();
+            }
+            return None;
+        }
+        let (a, b) = (&particles[i], &particles[j]);
+        let damping = compact.damping;
         let distance = d.norm();
         let overlap = a.radius() + b.radius() - distance;
         let n = d / distance;
-        let (da, db) = (&damping[i as usize], &damping[j as usize]);
+        let (da, db) = (&damping[i], &damping[j]);
         if overlap <= 0.0 {
+            *spring = Vector3::zeros();
             let lubricant = lubricant?;
             let gap = -overlap;
-            if gap >= lubricant.settings.cutoff {
-                return None;
-            }
             let middle = b.position + d - n * (a.radius() + 0.5 * gap);
-            let pair = self.pair_constants(particles, i as usize, j as usize);
+            let pair = self.pair_constants(particles, i, j);
             let force = lubricant.settings.force(
                 (lubricant.viscosity)(&middle),
                 pair.radius,
@@ -324,9 +404,7 @@ impl Dem {
                 (da.linear - db.linear).dot(&n),
             );
             return Some(PairResult {
-                pair: (i, j),
                 touching: false,
-                spring: Vector3::zeros(),
                 force: n * force,
                 torque_i: Vector3::zeros(),
                 torque_j: Vector3::zeros(),
@@ -343,16 +421,10 @@ impl Dem {
             displacement: dt * (Velocities::of(a).at(&lever_i) - Velocities::of(b).at(&lever_j)),
             relative_spin: da.angular - db.angular,
         };
-        let mut spring = self
-            .pair_springs
-            .binary_search_by_key(&(i, j), |s| s.0)
-            .map_or(Vector3::zeros(), |k| self.pair_springs[k].1);
-        let pair = self.pair_constants(particles, i as usize, j as usize);
-        let f = contact_force(&pair, &touch, &mut spring);
+        let pair = self.pair_constants(particles, i, j);
+        let f = contact_force(&pair, &touch, spring);
         Some(PairResult {
-            pair: (i, j),
             touching: true,
-            spring,
             force: f.force,
             torque_i: lever_i.cross(&f.tangential) + f.rolling_torque,
             torque_j: lever_j.cross(&(-f.tangential)) - f.rolling_torque,
@@ -380,12 +452,15 @@ impl Dem {
             .par_iter_mut()
             .zip(springs.par_chunks_mut(walls))
             .zip(particles.par_iter().zip(damping))
+            .with_min_len(MIN_CHUNK)
             .for_each(|((load, springs), (p, damp))| {
                 for (wall, spring) in this.walls.iter().zip(springs.iter_mut()) {
                     let at = wall.locate(&p.position);
                     let overlap = p.radius() - at.distance;
                     if overlap <= 0.0 {
-                        *spring = Vector3::zeros();
+                        if *spring != Vector3::zeros() {
+                            *spring = Vector3::zeros();
+                        }
                         let gap = -overlap;
                         if let Some(lubricant) = lubricant.filter(|l| gap < l.settings.cutoff) {
                             let middle = p.position - at.normal * (p.radius() + 0.5 * gap);
@@ -433,22 +508,34 @@ impl Dem {
             Some(loads) => loads,
             None => self.evaluate_now(particles),
         };
-        kick(particles, &loads, external, g, 0.5 * dt);
+        // Kick and drift in one pass. The dampers see the end-of-step velocities, predicted
+        // with the old accelerations (with the half-step ones the dissipation would be only
+        // first order in Δt): a second half kick of the same size.
         let domain = self.domain;
-        particles.par_iter_mut().for_each(|p| {
-            if p.motion == Motion::Fixed {
-                return;
-            }
-            p.position = domain.wrap(p.position + dt * p.velocity);
-            p.orientation =
-                UnitQuaternion::from_scaled_axis(dt * p.angular_velocity) * p.orientation;
-        });
-        // The dampers see the end-of-step velocities, predicted with the old accelerations:
-        // with the half-step ones the dissipation would be only first order in Δt.
         let mut damping = std::mem::take(&mut self.work.damping);
-        damping.clear();
-        damping.extend(particles.iter().map(Velocities::of));
-        predict(&mut damping, particles, &loads, external, g, 0.5 * dt);
+        damping.resize(particles.len(), Velocities::default());
+        particles
+            .par_iter_mut()
+            .zip(damping.par_iter_mut())
+            .zip(loads.par_iter())
+            .enumerate()
+            .with_min_len(MIN_CHUNK)
+            .for_each(|(i, ((p, predicted), c))| {
+                let (mut dv, mut dw) = (Vector3::zeros(), Vector3::zeros());
+                if p.motion == Motion::Free {
+                    (dv, dw) = increments(p, c, external.get(i), g, 0.5 * dt);
+                    p.velocity += dv;
+                    p.angular_velocity += dw;
+                }
+                if p.motion != Motion::Fixed {
+                    p.position = domain.wrap(p.position + dt * p.velocity);
+                    p.orientation = turn(&p.orientation, &(dt * p.angular_velocity));
+                }
+                *predicted = Velocities {
+                    linear: p.velocity + dv,
+                    angular: p.angular_velocity + dw,
+                };
+            });
         self.work.damping = damping;
         self.work.loads = loads;
         let loads = self.evaluate(particles, dt, lubricant);
@@ -604,28 +691,6 @@ impl Dem {
     }
 }
 
-/// The velocities `kick` would give, written into `velocities` (which hold the current ones).
-fn predict(
-    velocities: &mut [Velocities],
-    particles: &[Particle],
-    contact: &[ContactLoad],
-    external: &[HydrodynamicLoad],
-    g: Vector3<f64>,
-    tau: f64,
-) {
-    velocities
-        .par_iter_mut()
-        .zip(particles.par_iter().zip(contact.par_iter()))
-        .enumerate()
-        .for_each(|(i, (v, (p, c)))| {
-            if p.motion == Motion::Free {
-                let (dv, dw) = increments(p, c, external.get(i), g, tau);
-                v.linear += dv;
-                v.angular += dw;
-            }
-        });
-}
-
 /// $\tau(\mathbf F/m + \mathbf g)$ and $\tau\mathbf T/J$ of one sphere.
 fn increments(
     p: &Particle,
@@ -654,6 +719,7 @@ fn kick(
         .par_iter_mut()
         .zip(contact.par_iter())
         .enumerate()
+        .with_min_len(MIN_CHUNK)
         .for_each(|(i, (p, c))| {
             if p.motion == Motion::Free {
                 let (dv, dw) = increments(p, c, external.get(i), g, tau);
@@ -661,4 +727,18 @@ fn kick(
                 p.angular_velocity += dw;
             }
         });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_series_turn_matches_the_exact_rotation() {
+        let q = UnitQuaternion::from_scaled_axis(Vector3::new(0.3, -1.2, 0.5));
+        for theta in [Vector3::new(1e-3, 2e-3, -5e-3), Vector3::new(0.2, 0.1, 0.0)] {
+            let exact = UnitQuaternion::from_scaled_axis(theta) * q;
+            assert!(turn(&q, &theta).angle_to(&exact) < 1e-14, "{theta:?}");
+        }
+    }
 }

@@ -189,6 +189,53 @@ fn a_sliding_sphere_ends_rolling_at_five_sevenths_of_its_speed() {
     assert!(slip.abs() < 1e-5 * v0, "slip {slip}");
 }
 
+/// Rolling resistance (constant directional torque μ_r R* F_n) decelerates a sphere rolling
+/// without slip at a = (5/7) μ_r g: the torque's loss shared between translation and spin.
+#[test]
+fn rolling_friction_decelerates_a_rolling_sphere_at_five_sevenths_of_mu_r_g() {
+    let g = Vector3::new(0.0, 0.0, -9.81);
+    let (v0, rolling) = (0.1, 0.01);
+    let m = Material {
+        rolling_friction: rolling,
+        ..material(0.5, 0.5)
+    };
+    let mass = DENSITY * std::f64::consts::PI * (2.0 * RADIUS).powi(3) / 6.0;
+    let pair = PairConstants::wall((RADIUS, mass, &m), &m, 0.0);
+    let rest = (mass * 9.81 / (4.0 / 3.0 * pair.young * RADIUS.sqrt())).powf(2.0 / 3.0);
+    let lever = RADIUS - rest;
+    let mut p = sphere(Vector3::new(2e-3, 5e-3, lever), Vector3::new(v0, 0.0, 0.0));
+    p.angular_velocity = Vector3::new(0.0, v0 / lever, 0.0);
+    let mut particles = vec![p];
+    let settings = DemSettings {
+        steps_per_collision: 50.0,
+        impact_velocity: v0,
+        skin: 0.2 * RADIUS,
+    };
+    let mut dem = Dem::new(settings, vec![m], vec![floor()], open_box(1e-2), 1);
+    let dt = dem.time_step(&particles);
+    let (settle_time, window) = (0.002, 0.02);
+    let mut t = 0.0;
+    while t < settle_time {
+        dem.step(&mut particles, &[], g, dt, None);
+        t += dt;
+    }
+    let (v_start, t_start) = (particles[0].velocity.x, t);
+    while t < settle_time + window {
+        dem.step(&mut particles, &[], g, dt, None);
+        t += dt;
+    }
+    let deceleration = (v_start - particles[0].velocity.x) / (t - t_start);
+    // On the lever s = R − δ the rigid result is μ_r R g / (s (1 + (2/5)(R/s)²)).
+    let ratio = RADIUS / lever;
+    let expected = rolling * ratio * 9.81 / (1.0 + 0.4 * ratio * ratio);
+    assert!((expected / (5.0 / 7.0 * rolling * 9.81) - 1.0).abs() < 1e-3);
+    // Measured 8e-10 off: the rolling is steady once the tangential spring has settled.
+    assert!(
+        (deceleration / expected - 1.0).abs() < 1e-6,
+        "{deceleration} m/s² against {expected}"
+    );
+}
+
 /// With e = 1 and no friction, contacts conserve energy: 1000 spheres bouncing in a closed box
 /// (φ = 0.30, speeds up to 0.35 m/s) for 10⁵ steps keep their kinetic plus elastic energy to
 /// 1e-4. Velocity Verlet conserves it between contacts; each contact's partial first and last

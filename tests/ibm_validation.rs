@@ -29,9 +29,27 @@ fn shear_sphere_rotation_at_half_the_shear_rate() {
     assert!((ratio - 1.0).abs() < 0.02, "ω/(−γ̇/2) = {ratio}");
 }
 
+/// The run lands: it ends at rest on the bottom, having overlapped it by less than 1 % of the
+/// radius, and it was braked before touching (slower than `braked` × peak at one cell).
+fn assert_landed(run: &settle::verify::Settling, braked: f64) {
+    assert!(run.rested, "not at rest: {:?}", run.history.last());
+    assert!(
+        run.deepest_overlap < 0.01,
+        "overlap {}",
+        run.deepest_overlap
+    );
+    let h = 0.015 / run.resolution;
+    let near = run
+        .history
+        .iter()
+        .find(|s| s.2 < h)
+        .expect("reaches the bottom");
+    assert!(near.1 < braked * run.peak(), "at one cell {near:?}");
+}
+
 /// ten Cate et al. 2002 (Phys. Fluids 14, 4012), E1: measured u_max = 0.035986 m/s. At
-/// d/h = 12 the peak is 3.6 % low; within 5 %, and it is reached and then falls before the
-/// bottom (the deceleration of the last diameters).
+/// d/h = 12 the peak is 3.6 % low; within 5 %. With contacts the sphere then lands: braked over
+/// the last diameter, it comes to rest on the bottom without penetrating it.
 #[test]
 fn ten_cate_e1_peak_velocity_coarse() {
     let run = ten_cate(&TEN_CATE_E1, 1, 6.0);
@@ -41,12 +59,11 @@ fn ten_cate_e1_peak_velocity_coarse() {
         "u_max = {peak} m/s against {}",
         TEN_CATE_E1.u_max
     );
-    let last = run.history.last().unwrap();
-    assert!(last.2 < 0.002 && last.1 < 0.6 * peak, "end {last:?}");
+    assert_landed(&run, 0.6);
 }
 
 /// ten Cate et al. 2002, E4 (Re 32): measured u_max = 0.12224 m/s. At d/h = 12 the peak is
-/// 1.6 % low (0.8 % at d/h = 24); within 5 %, and the sphere brakes before the bottom.
+/// 1.6 % low (0.8 % at d/h = 24); within 5 %, and the sphere brakes and lands.
 #[test]
 fn ten_cate_e4_peak_velocity_coarse() {
     let run = ten_cate(&TEN_CATE_E4, 1, 6.0);
@@ -56,8 +73,7 @@ fn ten_cate_e4_peak_velocity_coarse() {
         "u_max = {peak} m/s against {}",
         TEN_CATE_E4.u_max
     );
-    let last = run.history.last().unwrap();
-    assert!(last.2 < 0.002 && last.1 < 0.9 * peak, "end {last:?}");
+    assert_landed(&run, 0.9);
 }
 
 /// Clift, Grace & Weber 1978: C_d(20) = 2.715 for a sphere in an unbounded stream. Held in a

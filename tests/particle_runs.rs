@@ -185,6 +185,7 @@ fn the_bundled_ten_cate_example_is_a_valid_case() {
     let case = Case::load(&path).unwrap();
     assert_eq!(case.particles.len(), 1);
     assert!((case.particles[0].diameter / case.grid.spacing[0] - 12.0).abs() < 1e-9);
+    assert!(case.contacts.is_some(), "it lands on the bottom");
 }
 
 #[test]

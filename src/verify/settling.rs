@@ -6,8 +6,10 @@
 //! E1: $\rho_f = 970$, $\mu = 0.373$ Pa s, measured $u_\text{max} = 0.035986$ m/s; E4:
 //! $\rho_f = 960$, $\mu = 0.058$ Pa s, $u_\text{max} = 0.12224$ m/s. The box's friendly cell
 //! counts are $5\cdot2^k \times 5\cdot2^k \times 8\cdot2^k$, so $d/h = 12$ (80 × 80 × 128) or 24
-//! (160 × 160 × 256). Until contacts exist the run ends when the sphere is one cell from the
-//! bottom, which is after the peak.
+//! (160 × 160 × 256). The sphere lands through the lubrication correction and the Hertz
+//! contact (`dem`; nylon, $E = 2.5$ GPa, $\nu = 0.4$, dry restitution 0.9, friction 0.3, the
+//! box walls of the same material), and the run ends when it rests on the bottom (slower than
+//! 1 % of its peak after touching).
 //!
 //! **Torque balance**: a free, neutrally buoyant sphere at the centre of a plane Couette flow
 //! (walls at $\pm H/2$ moving at $\pm U$, $\dot\gamma = 2U/H$) turns at $\omega = -\dot\gamma/2$
@@ -17,6 +19,10 @@ use super::{Curve, Outcome};
 use crate::config::Case;
 use crate::simulation::Simulation;
 use std::time::Instant;
+
+/// Largest overlap with the bottom, as a fraction of the radius, of a landing that does not
+/// penetrate.
+pub const MAX_LANDING_OVERLAP: f64 = 0.01;
 
 /// One ten Cate experiment.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -48,6 +54,10 @@ pub struct Settling {
     /// $(t, -u_z, \text{gap to the bottom})$ after every step [s, m/s, m].
     pub history: Vec<(f64, f64, f64)>,
     pub resolution: f64,
+    /// Whether the sphere came to rest on the bottom before the end time.
+    pub rested: bool,
+    /// The deepest overlap with the bottom over the run, as a fraction of the radius.
+    pub deepest_overlap: f64,
 }
 
 impl Settling {
@@ -83,18 +93,26 @@ cfl = 0.5
 diameter = 0.015
 density = 1120.0
 position = [0.05, 0.05, 0.1275]
+[contacts]
+[[materials]]
+name = "nylon"
+young_modulus = 2.5e9
+poisson_ratio = 0.4
+restitution = 0.9
+friction = 0.3
 "#,
         rho = experiment.fluid_density,
         mu = experiment.viscosity,
     )
 }
 
-/// Runs `experiment` at `scale` until `end_time` or until the sphere is one cell from the bottom.
+/// Runs `experiment` at `scale` until `end_time` or until the sphere rests on the bottom.
 pub fn ten_cate(experiment: &TenCate, scale: usize, end_time: f64) -> Settling {
     let case = Case::from_toml(&ten_cate_case(experiment, scale), "ten_cate").expect("valid");
     let h = case.grid.spacing[0];
     let mut sim = Simulation::new(&case);
     let mut history = Vec::new();
+    let (mut peak, mut touched, mut rested, mut deepest) = (0.0f64, false, false, 0.0f64);
     while sim.state.time < end_time {
         let dt = sim
             .cfl_time_step(0.5, None)
@@ -102,14 +120,21 @@ pub fn ten_cate(experiment: &TenCate, scale: usize, end_time: f64) -> Settling {
         sim.step(dt);
         let p = &sim.particles[0];
         let gap = p.position.z - p.radius();
-        history.push((sim.state.time, -p.velocity.z, gap));
-        if gap < 1.5 * h {
+        let speed = -p.velocity.z;
+        history.push((sim.state.time, speed, gap));
+        peak = peak.max(speed);
+        touched |= gap <= 0.0;
+        deepest = deepest.max(-gap / p.radius());
+        if touched && p.velocity.norm() < 0.01 * peak {
+            rested = true;
             break;
         }
     }
     Settling {
         history,
         resolution: 0.015 / h,
+        rested,
+        deepest_overlap: deepest,
     }
 }
 
@@ -119,6 +144,7 @@ pub fn ten_cate_case_outcome(experiment: &TenCate, scale: usize, tolerance: f64)
     let run = ten_cate(experiment, scale, 6.0);
     let peak = run.peak();
     let error = (peak - experiment.u_max) / experiment.u_max;
+    let landed = run.rested && run.deepest_overlap < MAX_LANDING_OVERLAP;
     let at = run
         .history
         .iter()
@@ -130,14 +156,20 @@ pub fn ten_cate_case_outcome(experiment: &TenCate, scale: usize, tolerance: f64)
         measured: peak,
         reference: experiment.u_max,
         error: error.abs(),
-        criterion: format!("|u_max/u_max,exp − 1| ≤ {tolerance}"),
-        passed: error.abs() <= tolerance,
+        criterion: format!(
+            "|u_max/u_max,exp − 1| ≤ {tolerance}, and at rest on the bottom with an overlap below {} % of the radius",
+            100.0 * MAX_LANDING_OVERLAP
+        ),
+        passed: error.abs() <= tolerance && landed,
         source: "ten Cate et al. 2002, Phys. Fluids 14, 4012 (VALIDATION.md §1)".into(),
         detail: format!(
-            "d/h = {:.0}, peak at t = {at:.3} s, {} steps, error {:+.2} %",
+            "d/h = {:.0}, peak at t = {at:.3} s, {} steps, error {:+.2} %; {} at t = {:.3} s, deepest overlap {:.2e} of the radius",
             run.resolution,
             run.history.len(),
-            100.0 * error
+            100.0 * error,
+            if run.rested { "at rest on the bottom" } else { "NOT at rest" },
+            run.history.last().map_or(0.0, |s| s.0),
+            run.deepest_overlap
         ),
         seconds: clock.elapsed().as_secs_f64(),
         curve: Some(Curve {

@@ -166,6 +166,9 @@ impl Simulation {
             };
         };
         let clock = Instant::now();
+        for p in &mut self.particles {
+            p.release_if_due(self.state.time);
+        }
         ibm.follow(&self.particles);
         let following = clock.elapsed().as_secs_f64();
         let fluid = match self.stream.as_mut() {

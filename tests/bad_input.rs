@@ -296,6 +296,11 @@ const PARTICLE_CASES: &[(&str, &str, &str)] = &[
         "particles[0].density must be > 0",
     ),
     (
+        "a release time for a free sphere",
+        "[[particles]]\ndiameter = 0.008\ndensity = 1500.0\nposition = [0.012, 0.012, 0.016]\nrelease_time = 0.1",
+        "particles[0].release_time must be given only for a prescribed sphere",
+    ),
+    (
         "unknown motion",
         "[[particles]]\ndiameter = 0.008\ndensity = 1500.0\nposition = [0.012, 0.012, 0.016]\nmotion = \"towed\"",
         "particles[0].motion",

@@ -219,6 +219,10 @@ pub(super) fn raw_particle(p: &Particle, contacts: Option<&ContactSetup>) -> Raw
             ]
         }),
         motion: Some(p.motion.name().into()),
+        release_time: match p.motion {
+            Motion::Prescribed { until, .. } => until,
+            _ => None,
+        },
         material: contacts.map(|c| c.materials[p.material].0.clone()),
     }
 }

@@ -173,11 +173,25 @@ fn particle(
         &key("angular_velocity"),
         raw.angular_velocity.unwrap_or([0.0; 3]),
     )?;
+    if let (Some(t), false) = (
+        raw.release_time,
+        raw.motion.as_deref() == Some("prescribed"),
+    ) {
+        return Err(rules.invalid(
+            &key("release_time"),
+            "be given only for a prescribed sphere (motion = \"prescribed\")",
+            t,
+        ));
+    }
     let motion = match raw.motion.as_deref().unwrap_or("free") {
         "free" => Motion::Free,
         "prescribed" => Motion::Prescribed {
             velocity,
             angular_velocity: angular,
+            until: raw
+                .release_time
+                .map(|t| rules.positive(&key("release_time"), Some(t), "s"))
+                .transpose()?,
         },
         "fixed" => {
             if velocity != Vector3::zeros() || angular != Vector3::zeros() {

@@ -130,6 +130,7 @@ pub struct RawParticle {
     pub velocity: Option<[f64; 3]>,
     pub angular_velocity: Option<[f64; 3]>,
     pub motion: Option<String>,
+    pub release_time: Option<f64>,
     pub material: Option<String>,
 }
 

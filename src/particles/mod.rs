@@ -21,10 +21,13 @@ pub enum Motion {
     Free,
     /// Held at rest.
     Fixed,
-    /// At a given velocity [m/s] and angular velocity [rad/s], whatever the load.
+    /// At a given velocity [m/s] and angular velocity [rad/s], whatever the load; from
+    /// `until` [s] on (if given) free, starting at that velocity (a sphere towed to develop its
+    /// wake, then released).
     Prescribed {
         velocity: Vector3<f64>,
         angular_velocity: Vector3<f64>,
+        until: Option<f64>,
     },
 }
 
@@ -66,6 +69,7 @@ impl Particle {
             Motion::Prescribed {
                 velocity,
                 angular_velocity,
+                ..
             } => (velocity, angular_velocity),
             _ => (Vector3::zeros(), Vector3::zeros()),
         };
@@ -78,6 +82,15 @@ impl Particle {
             orientation: UnitQuaternion::identity(),
             motion,
             material: 0,
+        }
+    }
+
+    /// Turns a prescribed sphere free once `time` reaches its release time.
+    pub fn release_if_due(&mut self, time: f64) {
+        if let Motion::Prescribed { until: Some(t), .. } = self.motion {
+            if time >= t * (1.0 - 1e-12) {
+                self.motion = Motion::Free;
+            }
         }
     }
 

@@ -43,6 +43,7 @@ pub fn advance(particle: &mut Particle, load: &HydrodynamicLoad, g: Vector3<f64>
         Motion::Prescribed {
             velocity,
             angular_velocity,
+            ..
         } => (velocity, angular_velocity),
     };
     particle.position += 0.5 * dt * (particle.velocity + velocity);
@@ -88,6 +89,21 @@ mod tests {
     }
 
     #[test]
+    fn a_towed_sphere_is_released_at_its_release_time_and_keeps_its_velocity() {
+        let u = Vector3::new(0.0, 0.0, -0.5);
+        let mut p = sphere(Motion::Prescribed {
+            velocity: u,
+            angular_velocity: Vector3::zeros(),
+            until: Some(0.2),
+        });
+        p.release_if_due(0.1);
+        assert!(matches!(p.motion, Motion::Prescribed { .. }));
+        p.release_if_due(0.2);
+        assert_eq!(p.motion, Motion::Free);
+        assert_eq!(p.velocity, u);
+    }
+
+    #[test]
     fn fixed_and_prescribed_spheres_ignore_the_load() {
         let load = HydrodynamicLoad {
             force: Vector3::new(1.0, 2.0, 3.0),
@@ -100,6 +116,7 @@ mod tests {
         let mut towed = sphere(Motion::Prescribed {
             velocity: u,
             angular_velocity: Vector3::zeros(),
+            until: None,
         });
         advance(&mut towed, &load, Vector3::new(0.0, 0.0, -9.81), 0.1);
         assert_eq!(towed.velocity, u);

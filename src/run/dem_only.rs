@@ -75,6 +75,9 @@ pub fn run_dem_case(
         if let StopControl::EndTime(t_end) = case.stop {
             dt = dt.min(t_end - time);
         }
+        for p in &mut particles {
+            p.release_if_due(time);
+        }
         let before: Vec<Vector3<f64>> = particles.iter().map(|p| p.velocity).collect();
         dem.step(&mut particles, &[], g, dt, None);
         step += 1;

@@ -23,7 +23,7 @@
 //! 10^3$). With a regularised yield stress the plateau viscosity is large, so this bound is what
 //! limits yield-stress settling runs until the coupling is made implicit.
 
-use crate::config::{contact_domain, Case};
+use crate::config::Case;
 use crate::dem::{Dem, Lubricant, Lubrication, Overlap, DEFAULT_ROUGHNESS};
 use crate::fluid::{Both, FluidSolver, FluidState, StepStats, UniformStream};
 use crate::grid::Grid;
@@ -80,13 +80,7 @@ impl Simulation {
             )
         });
         let dem = case.contacts.as_ref().map(|c| {
-            let dem = Dem::new(
-                c.settings,
-                c.materials.iter().map(|(_, m)| *m).collect(),
-                c.walls(&case.grid),
-                contact_domain(&case.grid),
-                particles.len(),
-            );
+            let dem = c.dem(&case.grid, particles.len());
             let lubrication = Lubrication {
                 cutoff: 2.0 * case.grid.spacing[0],
                 roughness: DEFAULT_ROUGHNESS,

@@ -2,7 +2,7 @@
 //! never a panic (issue 2, "Bad input").
 
 mod common;
-use common::{settle, CONTACTS, SMALL_CAVITY, SMALL_SETTLING, SMALL_STREAM};
+use common::{rejected_with, settle, CONTACTS, SMALL_CAVITY, SMALL_SETTLING, SMALL_STREAM};
 
 /// (what is wrong, the TOML edit as (from, to) on the small cavity, text the message must name)
 const CASES: &[(&str, (&str, &str), &str)] = &[
@@ -419,21 +419,6 @@ fn invalid_streams_exit_2_naming_the_key_and_the_rule() {
         let text = SMALL_STREAM.replace(line, replacement);
         rejected_with(dir.path(), &format!("stream_{i:02}"), &text, what, expected);
     }
-}
-
-/// Runs the case `text` as `NAME.toml` in `dir` and asserts exit status 2 with one line of
-/// stderr containing `expected`.
-fn rejected_with(dir: &std::path::Path, name: &str, text: &str, what: &str, expected: &str) {
-    let file = format!("{name}.toml");
-    std::fs::write(dir.join(&file), text).unwrap();
-    let out = settle(&["run", &file, "--out", &format!("out_{name}")], dir);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{what}: {stderr}");
-    assert_eq!(stderr.lines().count(), 1, "{what}: {stderr}");
-    assert!(
-        stderr.contains(expected),
-        "{what}: expected `{expected}` in: {stderr}"
-    );
 }
 
 /// (what, line of `SMALL_SETTLING` + `CONTACTS` to replace, replacement, expected message).

@@ -45,6 +45,16 @@ fn sphere(position: Vector3<f64>, velocity: Vector3<f64>) -> Particle {
     p
 }
 
+/// A seeded xorshift stream of numbers uniform in [−½, ½).
+fn centred_uniform(mut state: u64) -> impl FnMut() -> f64 {
+    move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    }
+}
+
 /// Runs a head-on impact to its end; returns (achieved restitution, contact duration).
 fn impact(restitution: f64, speed: f64, steps_per_collision: f64, on_wall: bool) -> (f64, f64) {
     let settings = DemSettings {
@@ -246,13 +256,7 @@ fn an_elastic_frictionless_box_of_1000_spheres_conserves_energy_over_1e5_steps()
     let side = 10;
     let spacing = 2.4 * RADIUS;
     let size = side as f64 * spacing;
-    let mut state = 0x2545_f491_4f6c_dd1du64;
-    let mut uniform = move || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    };
+    let mut uniform = centred_uniform(0x2545_f491_4f6c_dd1du64);
     let mut particles = Vec::new();
     for k in 0..side {
         for j in 0..side {
@@ -324,13 +328,7 @@ fn a_poured_packing_of_1000_spheres_comes_to_rest_in_the_random_packing_range() 
     let width = 10.0 * d;
     let per_row = 7;
     let spacing = width / per_row as f64;
-    let mut state = 0x9e37_79b9_7f4a_7c15u64;
-    let mut uniform = move || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    };
+    let mut uniform = centred_uniform(0x9e37_79b9_7f4a_7c15u64);
     let mut particles = Vec::new();
     'fill: for k in 0.. {
         for j in 0..per_row {

@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::settle;
+use common::{rejected_with, settle};
 use settle::config::{DemCase, Input};
 
 /// 99 spheres (φ = 0.12) dropped onto a floor, sideways periodic.
@@ -147,16 +147,8 @@ fn dem_only_cases_with_fluid_settings_exit_2_naming_the_key() {
             SMALL_POUR.contains(line),
             "{what}: `{line}` not in the case"
         );
-        let file = format!("rule_{i}.toml");
-        std::fs::write(
-            dir.path().join(&file),
-            SMALL_POUR.replace(line, replacement),
-        )
-        .unwrap();
-        let out = settle(&["run", &file, "--out", &format!("out_{i}")], dir.path());
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{what}: {stderr}");
-        assert!(stderr.contains(expected), "{what}: {stderr}");
+        let text = SMALL_POUR.replace(line, replacement);
+        rejected_with(dir.path(), &format!("rule_{i}"), &text, what, expected);
     }
 }
 

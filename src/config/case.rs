@@ -75,7 +75,20 @@ pub struct HealthControl {
     pub max_divergence: f64,
 }
 
-pub(super) fn boundary_value(boundary: &Boundary) -> toml::Value {
+/// The `[boundary]` table of `grid`'s faces.
+pub(super) fn raw_boundaries(grid: &crate::grid::Grid) -> RawBoundaries {
+    let face = |a: usize, s: usize| Some(boundary_value(&grid.boundaries[a][s]));
+    RawBoundaries {
+        x_min: face(0, 0),
+        x_max: face(0, 1),
+        y_min: face(1, 0),
+        y_max: face(1, 1),
+        z_min: face(2, 0),
+        z_max: face(2, 1),
+    }
+}
+
+fn boundary_value(boundary: &Boundary) -> toml::Value {
     match boundary {
         Boundary::Wall { velocity } if velocity.iter().any(|&v| v != 0.0) => {
             let mut table = toml::Table::new();
@@ -94,7 +107,6 @@ impl Case {
     /// The raw form with every key present (for writing the resolved case).
     pub(super) fn to_raw(&self) -> RawCase {
         let g = &self.grid;
-        let face = |a: usize, s: usize| Some(boundary_value(&g.boundaries[a][s]));
         let (end_time, steps) = match self.time.stop {
             StopControl::EndTime(t) => (Some(t), None),
             StopControl::Steps(n) => (None, Some(n as i64)),
@@ -109,14 +121,7 @@ impl Case {
                 cells: Some(g.cells.map(|n| n as i64)),
                 origin: Some(g.origin),
             }),
-            boundary: Some(RawBoundaries {
-                x_min: face(0, 0),
-                x_max: face(0, 1),
-                y_min: face(1, 0),
-                y_max: face(1, 1),
-                z_min: face(2, 0),
-                z_max: face(2, 1),
-            }),
+            boundary: Some(raw_boundaries(g)),
             fluid: Some(RawFluid {
                 density: Some(self.fluid.density),
                 viscosity: self.fluid.rheology.constant_viscosity(),

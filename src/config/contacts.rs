@@ -74,6 +74,19 @@ impl ContactSetup {
     }
 }
 
+impl ContactSetup {
+    /// The contact model of `count` spheres in `grid`'s domain.
+    pub fn dem(&self, grid: &Grid, count: usize) -> crate::dem::Dem {
+        crate::dem::Dem::new(
+            self.settings,
+            self.materials.iter().map(|(_, m)| *m).collect(),
+            self.walls(grid),
+            contact_domain(grid),
+            count,
+        )
+    }
+}
+
 impl Pipe {
     /// The pipe as a contact wall.
     pub fn wall(&self) -> Wall {

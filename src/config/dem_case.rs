@@ -10,7 +10,7 @@
 //! one sphere, by `[[particles]]` or `[packing]` (placed without overlap, no gap rule), each
 //! with a `material`.
 
-use super::case::{boundary_value, raw_contacts, raw_materials, raw_particle, OutputControl};
+use super::case::{raw_boundaries, raw_contacts, raw_materials, raw_particle, OutputControl};
 use super::contacts::ContactSetup;
 use super::raw::*;
 use super::validate::{boundaries, time_control, Checker};
@@ -126,7 +126,6 @@ impl DemCase {
     /// The case as TOML with every default filled in.
     pub fn to_toml(&self) -> String {
         let g = &self.grid;
-        let face = |a: usize, s: usize| Some(boundary_value(&g.boundaries[a][s]));
         let (end_time, steps) = match self.stop {
             StopControl::EndTime(t) => (Some(t), None),
             StopControl::Steps(n) => (None, Some(n as i64)),
@@ -137,14 +136,7 @@ impl DemCase {
                 cells: None,
                 origin: Some(g.origin),
             }),
-            boundary: Some(RawBoundaries {
-                x_min: face(0, 0),
-                x_max: face(0, 1),
-                y_min: face(1, 0),
-                y_max: face(1, 1),
-                z_min: face(2, 0),
-                z_max: face(2, 1),
-            }),
+            boundary: Some(raw_boundaries(g)),
             time: Some(RawTime {
                 end_time,
                 steps,

@@ -11,13 +11,15 @@
 //! non-finite sphere state or an overlap deeper than [`MAX_OVERLAP`] of a radius ends the run
 //! with the state written.
 
-use super::{io_error, RunError, RunReport, Snapshots, StopReason, MAX_OVERLAP, PROGRESS_SECONDS};
-use crate::config::{contact_domain, DemCase, StopControl};
+use super::{
+    begin, io_error, RunError, RunReport, Snapshots, StopReason, MAX_OVERLAP, PROGRESS_SECONDS,
+};
+use crate::config::{DemCase, StopControl};
 use crate::dem::{ContactLoad, Dem, Overlap};
-use crate::io::{write_atomic, DemRow, ParticleRow, TimeSeries};
+use crate::io::{DemRow, ParticleRow, TimeSeries};
 use crate::particles::{HydrodynamicLoad, Particle};
 use nalgebra::Vector3;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// Runs `case` with its outputs in `out`. `progress` receives a line now and then.
@@ -27,35 +29,13 @@ pub fn run_dem_case(
     progress: &mut dyn FnMut(&str),
 ) -> Result<RunReport, RunError> {
     let started = Instant::now();
-    std::fs::create_dir_all(out).map_err(io_error(out))?;
-    let case_path = out.join("case.toml");
-    write_atomic(&case_path, case.to_toml().as_bytes()).map_err(io_error(&case_path))?;
-
+    begin(out, &case.to_toml())?;
     let mut particles = case.particles.clone();
-    let c = &case.contacts;
-    let mut dem = Dem::new(
-        c.settings,
-        c.materials.iter().map(|(_, m)| *m).collect(),
-        c.walls(&case.grid),
-        contact_domain(&case.grid),
-        particles.len(),
-    );
+    let mut dem = case.contacts.dem(&case.grid, particles.len());
     let g = Vector3::from(case.gravity);
-    let mut snapshots = Snapshots::new(out);
-    let fields_dir = out.join("fields");
-    let series_path = out.join("timeseries.csv");
-    let mut series: TimeSeries<DemRow> = TimeSeries::new(series_path.clone());
-    let particle_path = out.join("particles.csv");
-    let mut particle_series: TimeSeries<ParticleRow> = TimeSeries::new(particle_path.clone());
-    let flush = |series: &TimeSeries<DemRow>, particle_series: &TimeSeries<ParticleRow>| {
-        series.flush().map_err(io_error(&series_path))?;
-        particle_series.flush().map_err(io_error(&particle_path))
-    };
+    let mut recorder = Recorder::new(out, g, started);
     let (mut step, mut time) = (0u64, 0.0f64);
-    let loads = as_loads(dem.contact_loads(&particles));
-    snapshots
-        .write_spheres(step, time, &particles, &loads)
-        .map_err(io_error(&fields_dir))?;
+    recorder.snapshot(&mut dem, &particles, step, time)?;
     let interval = case.output.fields_interval;
     let mut next_snapshot = if interval > 0.0 {
         interval
@@ -96,17 +76,7 @@ pub fn run_dem_case(
             None
         };
         if series_due || broken.is_some() {
-            let at = Clock { step, time, dt };
-            record(
-                &mut dem,
-                &particles,
-                g,
-                at,
-                overlap,
-                started,
-                &mut series,
-                &mut particle_series,
-            );
+            recorder.record(&mut dem, &particles, Clock { step, time, dt }, overlap);
         }
         let failure = match (broken, overlap) {
             (Some(particle), _) => Some(RunError::DemDiverged {
@@ -122,23 +92,17 @@ pub fn run_dem_case(
             _ => None,
         };
         if let Some(failure) = failure {
-            flush(&series, &particle_series)?;
-            let loads = as_loads(dem.contact_loads(&particles));
-            snapshots
-                .write_spheres(step, time, &particles, &loads)
-                .map_err(io_error(&fields_dir))?;
+            recorder.flush()?;
+            recorder.snapshot(&mut dem, &particles, step, time)?;
             return Err(failure);
         }
-        if series_due && series.rows().len() % 200 == 0 {
-            flush(&series, &particle_series)?;
+        if series_due && recorder.series.rows().len() % 200 == 0 {
+            recorder.flush()?;
         }
         let snapshot_due = time >= next_snapshot * (1.0 - 1e-12);
         if snapshot_due {
-            let loads = as_loads(dem.contact_loads(&particles));
-            snapshots
-                .write_spheres(step, time, &particles, &loads)
-                .map_err(io_error(&fields_dir))?;
-            flush(&series, &particle_series)?;
+            recorder.snapshot(&mut dem, &particles, step, time)?;
+            recorder.flush()?;
             while next_snapshot <= time * (1.0 + 1e-12) {
                 next_snapshot += interval;
             }
@@ -155,26 +119,13 @@ pub fn run_dem_case(
             break StopReason::Steady;
         }
     };
-    let loads = as_loads(dem.contact_loads(&particles));
-    snapshots
-        .write_spheres(step, time, &particles, &loads)
-        .map_err(io_error(&fields_dir))?;
-    if series.rows().last().map(|r| r.step) != Some(step) {
-        let dt = series.rows().last().map_or(0.0, |r| r.dt);
+    recorder.snapshot(&mut dem, &particles, step, time)?;
+    if recorder.series.rows().last().map(|r| r.step) != Some(step) {
+        let dt = recorder.series.rows().last().map_or(0.0, |r| r.dt);
         let overlap = dem.deepest_overlap(&particles);
-        let at = Clock { step, time, dt };
-        record(
-            &mut dem,
-            &particles,
-            g,
-            at,
-            overlap,
-            started,
-            &mut series,
-            &mut particle_series,
-        );
+        recorder.record(&mut dem, &particles, Clock { step, time, dt }, overlap);
     }
-    flush(&series, &particle_series)?;
+    recorder.flush()?;
     Ok(RunReport {
         steps: step,
         time,
@@ -211,38 +162,82 @@ struct Clock {
     dt: f64,
 }
 
-/// Appends the energies and contact statistics (with the deepest `overlap`), and a row per
-/// sphere with its contact load.
-#[allow(clippy::too_many_arguments)]
-fn record(
-    dem: &mut Dem,
-    particles: &[Particle],
+/// The outputs of a DEM-only run: the two series and the sphere snapshots.
+struct Recorder {
+    series: TimeSeries<DemRow>,
+    particles: TimeSeries<ParticleRow>,
+    snapshots: Snapshots,
+    paths: [PathBuf; 3],
     g: Vector3<f64>,
-    at: Clock,
-    overlap: Option<Overlap>,
     started: Instant,
-    series: &mut TimeSeries<DemRow>,
-    particle_series: &mut TimeSeries<ParticleRow>,
-) {
-    let energy = dem.energy(particles, g);
-    series.push(DemRow {
-        step: at.step,
-        time: at.time,
-        dt: at.dt,
-        kinetic_energy: energy.kinetic,
-        elastic_energy: energy.elastic,
-        gravitational_energy: energy.gravitational,
-        contacts: dem.contact_count(),
-        max_overlap: overlap.map_or(0.0, |o| o.fraction),
-        max_speed: particles
-            .iter()
-            .map(|p| p.velocity.norm())
-            .fold(0.0, f64::max),
-        neighbour_builds: dem.neighbour_builds(),
-        wall_time: started.elapsed().as_secs_f64(),
-    });
-    let loads = as_loads(dem.contact_loads(particles));
-    for (i, (p, load)) in particles.iter().zip(&loads).enumerate() {
-        particle_series.push(ParticleRow::of(at.step, at.time, i, p, load));
+}
+
+impl Recorder {
+    fn new(out: &Path, g: Vector3<f64>, started: Instant) -> Self {
+        let paths = [
+            out.join("timeseries.csv"),
+            out.join("particles.csv"),
+            out.join("fields"),
+        ];
+        Recorder {
+            series: TimeSeries::new(paths[0].clone()),
+            particles: TimeSeries::new(paths[1].clone()),
+            snapshots: Snapshots::new(out),
+            paths,
+            g,
+            started,
+        }
+    }
+
+    fn flush(&self) -> Result<(), RunError> {
+        self.series.flush().map_err(io_error(&self.paths[0]))?;
+        self.particles.flush().map_err(io_error(&self.paths[1]))
+    }
+
+    /// Writes the spheres with their contact loads.
+    fn snapshot(
+        &mut self,
+        dem: &mut Dem,
+        particles: &[Particle],
+        step: u64,
+        time: f64,
+    ) -> Result<(), RunError> {
+        let loads = as_loads(dem.contact_loads(particles));
+        self.snapshots
+            .write_spheres(step, time, particles, &loads)
+            .map_err(io_error(&self.paths[2]))
+    }
+
+    /// Appends the energies and contact statistics (with the deepest `overlap`), and a row per
+    /// sphere with its contact load.
+    fn record(
+        &mut self,
+        dem: &mut Dem,
+        particles: &[Particle],
+        at: Clock,
+        overlap: Option<Overlap>,
+    ) {
+        let energy = dem.energy(particles, self.g);
+        self.series.push(DemRow {
+            step: at.step,
+            time: at.time,
+            dt: at.dt,
+            kinetic_energy: energy.kinetic,
+            elastic_energy: energy.elastic,
+            gravitational_energy: energy.gravitational,
+            contacts: dem.contact_count(),
+            max_overlap: overlap.map_or(0.0, |o| o.fraction),
+            max_speed: particles
+                .iter()
+                .map(|p| p.velocity.norm())
+                .fold(0.0, f64::max),
+            neighbour_builds: dem.neighbour_builds(),
+            wall_time: self.started.elapsed().as_secs_f64(),
+        });
+        let loads = as_loads(dem.contact_loads(particles));
+        for (i, (p, load)) in particles.iter().zip(&loads).enumerate() {
+            self.particles
+                .push(ParticleRow::of(at.step, at.time, i, p, load));
+        }
     }
 }

@@ -142,6 +142,14 @@ struct LastGood {
     step: u64,
 }
 
+/// Creates the run folder `out` and writes the resolved case into it; returns its path.
+fn begin(out: &Path, resolved: &str) -> Result<PathBuf, RunError> {
+    std::fs::create_dir_all(out).map_err(io_error(out))?;
+    let case_path = out.join("case.toml");
+    write_atomic(&case_path, resolved.as_bytes()).map_err(io_error(&case_path))?;
+    Ok(case_path)
+}
+
 /// Runs `case` with its outputs in `out`. `progress` receives a line now and then.
 pub fn run_case(
     case: &Case,
@@ -149,10 +157,7 @@ pub fn run_case(
     progress: &mut dyn FnMut(&str),
 ) -> Result<RunReport, RunError> {
     let started = Instant::now();
-    std::fs::create_dir_all(out).map_err(io_error(out))?;
-    let case_path = out.join("case.toml");
-    write_atomic(&case_path, case.to_toml().as_bytes()).map_err(io_error(&case_path))?;
-
+    let case_path = begin(out, &case.to_toml())?;
     let grid = case.grid.clone();
     let mut sim = Simulation::new(case);
     let gravity = nalgebra::Vector3::from(case.gravity);

@@ -4,6 +4,21 @@
 use std::path::Path;
 use std::process::{Command, Output};
 
+/// Runs the case `text` as `NAME.toml` in `dir` and asserts exit status 2 with one line of
+/// stderr containing `expected`.
+pub fn rejected_with(dir: &std::path::Path, name: &str, text: &str, what: &str, expected: &str) {
+    let file = format!("{name}.toml");
+    std::fs::write(dir.join(&file), text).unwrap();
+    let out = settle(&["run", &file, "--out", &format!("out_{name}")], dir);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{what}: {stderr}");
+    assert_eq!(stderr.lines().count(), 1, "{what}: {stderr}");
+    assert!(
+        stderr.contains(expected),
+        "{what}: expected `{expected}` in: {stderr}"
+    );
+}
+
 /// Runs the `settle` binary with `args` in `dir`.
 pub fn settle(args: &[&str], dir: &Path) -> Output {
     Command::new(env!("CARGO_BIN_EXE_settle"))

@@ -20,7 +20,7 @@
 //! their walls, at the reference impact speed $v_0$ of the settings, and $N_c$ sub-steps per
 //! collision (default 20). $t_c \propto v_0^{-1/5}$, so a generous $v_0$ costs little.
 //!
-//! Contact loads are summed in the sorted pair order and then wall by wall, so a run gives the
+//! Contact loads are summed wall by wall and then in the sorted pair order, so a run gives the
 //! same result on any number of threads.
 
 use super::hertz_mindlin::{contact_force, normal_energy, Touch};

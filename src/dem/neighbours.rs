@@ -7,6 +7,7 @@
 //! the size ratio, and costs $O(N)$ for a bounded number of spheres per cell. The pairs come out
 //! sorted by $(i, j)$, independent of the thread count.
 
+use crate::grid::adjacent_cells;
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
@@ -132,24 +133,7 @@ impl NeighbourList {
             members[fill[c]] = i as u32;
             fill[c] += 1;
         }
-        // The distinct neighbouring cells along each axis (fewer than three cells along a
-        // periodic axis would otherwise visit one twice).
-        let around = |a: usize, c: usize| -> Vec<usize> {
-            let n = counts[a] as i64;
-            let mut out: Vec<usize> = (-1i64..=1)
-                .filter_map(|o| {
-                    let k = c as i64 + o;
-                    if domain.periodic[a] {
-                        Some(k.rem_euclid(n) as usize)
-                    } else {
-                        (0..n).contains(&k).then_some(k as usize)
-                    }
-                })
-                .collect();
-            out.sort_unstable();
-            out.dedup();
-            out
-        };
+        let around = |a: usize, c: usize| adjacent_cells(c, counts[a], domain.periodic[a]);
         let skin = self.skin;
         self.pairs = (0..centres.len())
             .into_par_iter()

@@ -11,11 +11,13 @@
 //! So cell padded $c$ is bounded by faces padded $c-1$ and $c$, and the face padded $f$ lies
 //! between cells padded $f$ and $f+1$.
 
+mod adjacent;
 mod boundary;
 mod field;
 mod ghosts;
 mod staggering;
 
+pub use adjacent::adjacent_cells;
 pub use boundary::{Boundary, BoundaryKind};
 pub use field::Field;
 pub use ghosts::{

@@ -10,7 +10,7 @@
 //! attempts, not with attempts times spheres (10 000 spheres at φ = 0.3 in 0.2 s).
 
 use super::{minimum_image, Motion, Particle};
-use crate::grid::Grid;
+use crate::grid::{adjacent_cells, Grid};
 use nalgebra::Vector3;
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -155,22 +155,7 @@ impl Bins {
     /// The spheres in the cells around `x`, each once.
     fn near(&self, x: &Vector3<f64>) -> impl Iterator<Item = usize> + '_ {
         let c = self.cell(x);
-        let around = |a: usize| -> Vec<usize> {
-            let n = self.counts[a] as i64;
-            let mut out: Vec<usize> = (-1i64..=1)
-                .filter_map(|o| {
-                    let k = c[a] as i64 + o;
-                    if self.periodic[a] {
-                        Some(k.rem_euclid(n) as usize)
-                    } else {
-                        (0..n).contains(&k).then_some(k as usize)
-                    }
-                })
-                .collect();
-            out.sort_unstable();
-            out.dedup();
-            out
-        };
+        let around = |a: usize| adjacent_cells(c[a], self.counts[a], self.periodic[a]);
         let (xs, ys, zs) = (around(0), around(1), around(2));
         let mut cells = Vec::with_capacity(27);
         for &k in &zs {

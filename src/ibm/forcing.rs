@@ -198,10 +198,16 @@ impl ImmersedForcing for ImmersedSpheres {
                 for (l, r) in markers.offsets.iter().enumerate() {
                     let point = body.centre + r;
                     let wanted = body.velocity + body.angular_velocity.cross(r);
-                    let here = Vector3::from_fn(|c, _| {
-                        Stencil::new(grid, &layouts[c], c, &point).interpolate(&field[c])
+                    // A component whose kernel holds no fluid node (a marker pushed into a
+                    // wall) is not forced.
+                    let increment = Vector3::from_fn(|c, _| {
+                        let stencil = Stencil::new(grid, &layouts[c], c, &point);
+                        if stencil.is_empty() {
+                            0.0
+                        } else {
+                            (wanted[c] - stencil.interpolate(&field[c])) / tau
+                        }
                     });
-                    let increment = (wanted - here) / tau;
                     body.increments[l] = increment;
                     body.forces[l] += increment;
                 }

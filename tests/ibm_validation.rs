@@ -2,7 +2,8 @@
 //! finer `settle verify` cases and their measured values are in docs/VALIDATION.md.
 
 use settle::verify::{
-    array_drag, clift_grace_weber, shear_spin_ratio, ten_cate, HeldSphere, TEN_CATE_E1, TEN_CATE_E4,
+    array_drag, clift_grace_weber, gondret, shear_spin_ratio, ten_cate, HeldSphere, GONDRET_ST_100,
+    GONDRET_ST_5, NO_REBOUND_RISE, TEN_CATE_E1, TEN_CATE_E4,
 };
 
 /// Zick & Homsy 1982 (J. Fluid Mech. 115, 13), K = 4.292 at φ = 0.125. At d/h = 9.9 the
@@ -100,4 +101,34 @@ fn clift_grace_weber_re20_coarse() {
         100.0 * error
     );
     assert!(drag.drift.abs() < 5e-3, "drift {}", drag.drift);
+}
+
+/// Gondret, Lance & Petit 2002 (Phys. Fluids 14, 643): a steel sphere (dry restitution 0.97)
+/// meeting a wall in oil at St = 100 rebounds with a wet restitution of 0.6–0.8. The collision
+/// is stretched over ten fluid steps (see `src/verify/wall_rebound.rs`); d/h = 8. Long: run
+/// with `cargo test --release -- --ignored` or `settle verify gondret_st_100_rebound`.
+#[test]
+#[ignore = "long: several minutes"]
+fn gondret_st_100_rebound() {
+    let run = gondret(&GONDRET_ST_100);
+    assert!(
+        (0.6..=0.8).contains(&run.restitution),
+        "e_wet = {}, closest gap {} d",
+        run.restitution,
+        run.closest
+    );
+}
+
+/// Gondret et al. 2002: below St ≈ 10 the sphere does not rebound. At St = 5 it reaches the
+/// wall (closer than 1 % of d) and the gap never grows by 1 % of d.
+#[test]
+#[ignore = "long: several minutes"]
+fn gondret_st_5_no_rebound() {
+    let run = gondret(&GONDRET_ST_5);
+    assert!(
+        run.closest < NO_REBOUND_RISE,
+        "closest gap {} d",
+        run.closest
+    );
+    assert!(run.rise < NO_REBOUND_RISE, "rise {} d", run.rise);
 }

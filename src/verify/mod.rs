@@ -8,6 +8,7 @@ mod held_sphere;
 mod multigrid;
 mod settling;
 mod taylor_green;
+mod wall_rebound;
 mod yield_stress;
 mod zick_homsy;
 
@@ -24,6 +25,10 @@ pub use settling::{
     TEN_CATE_E4,
 };
 pub use taylor_green::{taylor_green_spatial_order, taylor_green_temporal_order};
+pub use wall_rebound::{
+    gondret, gondret_case, gondret_st_100_rebound, gondret_st_5_no_rebound, Approach, Rebound,
+    GONDRET_ST_100, GONDRET_ST_5, NO_REBOUND_RISE,
+};
 pub use yield_stress::{
     bingham_arrest_and_startup, bingham_contrast_1e6, bingham_couette_linear, hb_poiseuille,
     hb_poiseuille_flow_rate, hb_poiseuille_plug_width, hb_poiseuille_profile,
@@ -239,6 +244,18 @@ pub fn registry() -> Vec<Case> {
             quick: false,
             summary: "sphere settling in a box, ten Cate E4 (Re 32), d/h = 24 (u_max within 3 %)",
             run: ten_cate_e4_peak_velocity,
+        },
+        Case {
+            name: "gondret_st_100_rebound",
+            quick: false,
+            summary: "steel sphere onto a wall in oil, St 100, d/h = 8 (wet restitution 0.6–0.8)",
+            run: gondret_st_100_rebound,
+        },
+        Case {
+            name: "gondret_st_5_no_rebound",
+            quick: false,
+            summary: "steel sphere onto a wall in oil, St 5.2, d/h = 8 (no rebound)",
+            run: gondret_st_5_no_rebound,
         },
         Case {
             name: "clift_grace_weber_re20",

@@ -1,0 +1,235 @@
+//! A sphere hitting a wall in a viscous fluid (Gondret, Lance & Petit 2002, Phys. Fluids 14,
+//! 643): the wet coefficient of restitution
+//!
+//! $$e_\text{wet} = U_\text{out}/U_\text{in},\qquad \mathrm{St} = \frac{\rho_p U_\text{in} d}{9\mu},$$
+//!
+//! $U_\text{in}$ the velocity of approach and $U_\text{out}$ the largest velocity away from the
+//! wall after the release. The experiments give $e_\text{wet} \approx 0.6$–$0.8$ at
+//! St ≈ 100 for a steel sphere of dry restitution 0.97, and no rebound below St ≈ 10.
+//!
+//! The case: a steel sphere, $d = 4$ mm, $\rho_p = 7800$ kg/m³, in a closed box $8d \times 8d
+//! \times 16d$ of oil, $\rho_f = 953$ kg/m³, at $d/h = 8$. The sphere is towed down at
+//! $U_\text{in}$ from $5d$ above the floor (its wake develops over $3.5d$) and released $1.5d$
+//! above it, so it approaches at the velocity it had; gravity acts on it as in the experiment.
+//! The contact is stretched over ten fluid steps (collision time $10\Delta t$, the dry
+//! restitution kept, as Kempe & Fröhlich 2012 and Costa et al. 2015 do): the fluid then takes
+//! part in the reversal, where a contact shorter than one fluid step would turn the sphere
+//! round with the fluid around it still moving towards the wall.
+
+use super::{Curve, Outcome};
+use crate::config::Case;
+use crate::simulation::Simulation;
+use std::time::Instant;
+
+/// Sphere diameter [m].
+const DIAMETER: f64 = 0.004;
+/// Sphere density [kg/m³].
+const SPHERE_DENSITY: f64 = 7800.0;
+/// Fluid density [kg/m³].
+const FLUID_DENSITY: f64 = 953.0;
+/// Fluid steps per collision.
+const STEPS_PER_COLLISION: f64 = 10.0;
+/// Gaps to the floor where the tow starts and where the sphere is released, in diameters.
+const START_GAP: f64 = 5.0;
+const RELEASE_GAP: f64 = 1.5;
+
+/// One approach: the fluid's viscosity, the velocity of approach and the fluid step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Approach {
+    pub viscosity: f64,
+    pub velocity: f64,
+    /// $\Delta t$ [s]; the collision lasts ten of them.
+    pub step: f64,
+    /// How long the sphere is followed after its release [s].
+    pub followed: f64,
+}
+
+impl Approach {
+    /// $\mathrm{St} = \rho_p U_\text{in} d/(9\mu)$.
+    pub fn stokes_number(&self) -> f64 {
+        SPHERE_DENSITY * self.velocity * DIAMETER / (9.0 * self.viscosity)
+    }
+}
+
+/// Gondret et al.'s steel sphere at St = 100 (μ = 0.020 Pa s, 0.577 m/s), Δt = 25 µs: the
+/// sphere moves 0.03 h per step, and the collision takes 0.25 ms.
+pub const GONDRET_ST_100: Approach = Approach {
+    viscosity: 0.020,
+    velocity: 0.577,
+    step: 2.5e-5,
+    followed: 0.02,
+};
+
+/// The same sphere at St = 5.2 (μ = 0.16 Pa s, 0.24 m/s, about its terminal velocity there),
+/// Δt = 50 µs, followed until it has crept up to the wall.
+pub const GONDRET_ST_5: Approach = Approach {
+    viscosity: 0.16,
+    velocity: 0.24,
+    step: 5.0e-5,
+    followed: 0.05,
+};
+
+/// The trajectory of one approach and what it shows.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rebound {
+    /// $(t, \text{gap}/d, u_z)$ after every step from the release [s, –, m/s].
+    pub history: Vec<(f64, f64, f64)>,
+    /// The smallest gap over the diameter (negative: the deepest overlap).
+    pub closest: f64,
+    /// $e_\text{wet}$ (0 if the sphere never moves away from the wall).
+    pub restitution: f64,
+    /// The largest growth of the gap above an earlier low point, over the diameter.
+    pub rise: f64,
+}
+
+/// The case as TOML.
+pub fn gondret_case(approach: &Approach) -> String {
+    let d = DIAMETER;
+    let release = (START_GAP - RELEASE_GAP) * d / approach.velocity;
+    format!(
+        r#"
+[domain]
+size = [{w}, {w}, {l}]
+cells = [64, 64, 128]
+[boundary]
+x_min = "wall"
+x_max = "wall"
+y_min = "wall"
+y_max = "wall"
+z_min = "wall"
+z_max = "wall"
+[fluid]
+density = {FLUID_DENSITY}
+viscosity = {mu}
+gravity = [0.0, 0.0, -9.81]
+[time]
+end_time = {end}
+dt = {dt}
+[[particles]]
+diameter = {d}
+density = {SPHERE_DENSITY}
+position = [{c}, {c}, {z}]
+velocity = [0.0, 0.0, -{u}]
+motion = "prescribed"
+release_time = {release}
+[contacts]
+impact_velocity = {u}
+[[materials]]
+name = "steel"
+collision_time = {tc}
+poisson_ratio = 0.3
+restitution = 0.97
+friction = 0.1
+"#,
+        w = 8.0 * d,
+        l = 16.0 * d,
+        c = 4.0 * d,
+        z = (START_GAP + 0.5) * d,
+        mu = approach.viscosity,
+        u = approach.velocity,
+        end = release + approach.followed,
+        dt = approach.step,
+        tc = STEPS_PER_COLLISION * approach.step,
+    )
+}
+
+/// Runs `approach` from the tow to the end of the followed time.
+pub fn gondret(approach: &Approach) -> Rebound {
+    let case = Case::from_toml(&gondret_case(approach), "gondret").expect("valid");
+    let release = (START_GAP - RELEASE_GAP) * DIAMETER / approach.velocity;
+    let end = release + approach.followed;
+    let mut sim = Simulation::new(&case);
+    let mut history = Vec::new();
+    while sim.state.time < end - 0.5 * approach.step {
+        sim.step(approach.step);
+        let p = &sim.particles[0];
+        if sim.state.time > release {
+            let gap = (p.position.z - p.radius()) / DIAMETER;
+            history.push((sim.state.time, gap, p.velocity.z));
+        }
+    }
+    // The sphere leaves its release moving towards the wall: any velocity away from it is a
+    // rebound, and the rise is the largest climb above an earlier low point.
+    let out = history.iter().map(|s| s.2).fold(0.0, f64::max);
+    let (mut lowest, mut rise) = (f64::INFINITY, 0.0f64);
+    for &(_, gap, _) in &history {
+        lowest = lowest.min(gap);
+        rise = rise.max(gap - lowest);
+    }
+    Rebound {
+        closest: lowest,
+        restitution: out / approach.velocity,
+        rise,
+        history,
+    }
+}
+
+fn outcome(
+    name: &str,
+    approach: &Approach,
+    run: &Rebound,
+    passed: bool,
+    criterion: &str,
+) -> Outcome {
+    Outcome {
+        name: name.into(),
+        quantity: "wet restitution U_out/U_in [-]".into(),
+        measured: run.restitution,
+        reference: 0.0,
+        error: 0.0,
+        criterion: criterion.into(),
+        passed,
+        source: "Gondret, Lance & Petit 2002, Phys. Fluids 14, 643 (issue 5)".into(),
+        detail: format!(
+            "St = {:.1}, d/h = 8, Δt = {:e} s, collision {STEPS_PER_COLLISION} steps; closest gap {:+.4} d, largest rise {:.4} d",
+            approach.stokes_number(),
+            approach.step,
+            run.closest,
+            run.rise
+        ),
+        seconds: 0.0,
+        curve: Some(Curve {
+            columns: vec!["time_s", "gap_over_diameter", "velocity_z_m_s"],
+            rows: run.history.iter().map(|&(t, g, w)| vec![t, g, w]).collect(),
+        }),
+    }
+}
+
+/// `gondret_st_100_rebound`: e_wet in [0.6, 0.8].
+pub fn gondret_st_100_rebound() -> Outcome {
+    let clock = Instant::now();
+    let run = gondret(&GONDRET_ST_100);
+    let passed = (0.6..=0.8).contains(&run.restitution);
+    let mut o = outcome(
+        "gondret_st_100_rebound",
+        &GONDRET_ST_100,
+        &run,
+        passed,
+        "0.6 ≤ e_wet ≤ 0.8 (the experiments' spread at St ≈ 100)",
+    );
+    o.reference = 0.7;
+    o.error = (run.restitution - 0.7).abs();
+    o.seconds = clock.elapsed().as_secs_f64();
+    o
+}
+
+/// Largest rise of the gap above an earlier low point, over d, that counts as no rebound.
+pub const NO_REBOUND_RISE: f64 = 0.01;
+
+/// `gondret_st_5_no_rebound`: the sphere reaches the wall (closer than 1 % of d) and the gap
+/// never grows by more than 1 % of d.
+pub fn gondret_st_5_no_rebound() -> Outcome {
+    let clock = Instant::now();
+    let run = gondret(&GONDRET_ST_5);
+    let passed = run.closest < NO_REBOUND_RISE && run.rise < NO_REBOUND_RISE;
+    let mut o = outcome(
+        "gondret_st_5_no_rebound",
+        &GONDRET_ST_5,
+        &run,
+        passed,
+        "reaches the wall (gap < 1 % of d) and does not rebound (the gap never grows by 1 % of d)",
+    );
+    o.error = run.rise;
+    o.seconds = clock.elapsed().as_secs_f64();
+    o
+}

@@ -40,12 +40,24 @@ impl Domain {
         delta
     }
 
-    /// `position` wrapped into the box along the periodic axes.
+    /// `position` wrapped into the box along the periodic axes. A sphere within one box length
+    /// of it (any sphere after a step) is shifted by one length, which is what `rem_euclid`
+    /// gives, without its division.
+    #[inline]
     pub fn wrap(&self, mut position: Vector3<f64>) -> Vector3<f64> {
         for a in 0..3 {
             if self.periodic[a] {
-                position[a] =
-                    self.origin[a] + (position[a] - self.origin[a]).rem_euclid(self.length[a]);
+                let (origin, length) = (self.origin[a], self.length[a]);
+                let offset = position[a] - origin;
+                position[a] = if (0.0..length).contains(&offset) {
+                    origin + offset
+                } else if (-length..0.0).contains(&offset) {
+                    origin + (offset + length)
+                } else if (length..2.0 * length).contains(&offset) {
+                    origin + (offset - length)
+                } else {
+                    origin + offset.rem_euclid(length)
+                };
             }
         }
         position

@@ -284,6 +284,18 @@ pub fn registry() -> Vec<Case> {
     ]
 }
 
+/// The `[domain]` and `[boundary]` tables of a box of `size` [m] in `cells`, walls all round.
+pub(crate) fn closed_box(size: [f64; 3], cells: [usize; 3]) -> String {
+    let mut text = format!(
+        "[domain]\nsize = [{}, {}, {}]\ncells = [{}, {}, {}]\n[boundary]\n",
+        size[0], size[1], size[2], cells[0], cells[1], cells[2]
+    );
+    for axis in ["x", "y", "z"] {
+        text.push_str(&format!("{axis}_min = \"wall\"\n{axis}_max = \"wall\"\n"));
+    }
+    text
+}
+
 /// A random number in $[-\tfrac12, \tfrac12)$ from a seeded, platform-independent generator.
 pub(crate) fn uniform(rng: &mut rand_chacha::ChaCha8Rng) -> f64 {
     use rand_chacha::rand_core::RngCore;

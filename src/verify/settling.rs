@@ -15,7 +15,7 @@
 //! (walls at $\pm H/2$ moving at $\pm U$, $\dot\gamma = 2U/H$) turns at $\omega = -\dot\gamma/2$
 //! about the vorticity axis in the Stokes limit.
 
-use super::{Curve, Outcome};
+use super::{closed_box, Curve, Outcome};
 use crate::config::Case;
 use crate::simulation::Simulation;
 use std::time::Instant;
@@ -70,18 +70,10 @@ impl Settling {
 /// The ten Cate case as TOML at `scale` (1: 80 × 80 × 128 cells, d/h = 12; 2: d/h = 24).
 pub fn ten_cate_case(experiment: &TenCate, scale: usize) -> String {
     let (nx, nz) = (80 * scale, 128 * scale);
+    let walls = closed_box([0.1, 0.1, 0.16], [nx, nx, nz]);
     format!(
         r#"
-[domain]
-size = [0.1, 0.1, 0.16]
-cells = [{nx}, {nx}, {nz}]
-[boundary]
-x_min = "wall"
-x_max = "wall"
-y_min = "wall"
-y_max = "wall"
-z_min = "wall"
-z_max = "wall"
+{walls}
 [fluid]
 density = {rho}
 viscosity = {mu}

@@ -16,7 +16,7 @@
 //! part in the reversal, where a contact shorter than one fluid step would turn the sphere
 //! round with the fluid around it still moving towards the wall.
 
-use super::{Curve, Outcome};
+use super::{closed_box, Curve, Outcome};
 use crate::config::Case;
 use crate::simulation::Simulation;
 use std::time::Instant;
@@ -86,18 +86,10 @@ pub struct Rebound {
 pub fn gondret_case(approach: &Approach) -> String {
     let d = DIAMETER;
     let release = (START_GAP - RELEASE_GAP) * d / approach.velocity;
+    let walls = closed_box([8.0 * d, 8.0 * d, 16.0 * d], [64, 64, 128]);
     format!(
         r#"
-[domain]
-size = [{w}, {w}, {l}]
-cells = [64, 64, 128]
-[boundary]
-x_min = "wall"
-x_max = "wall"
-y_min = "wall"
-y_max = "wall"
-z_min = "wall"
-z_max = "wall"
+{walls}
 [fluid]
 density = {FLUID_DENSITY}
 viscosity = {mu}
@@ -121,8 +113,6 @@ poisson_ratio = 0.3
 restitution = 0.97
 friction = 0.1
 "#,
-        w = 8.0 * d,
-        l = 16.0 * d,
         c = 4.0 * d,
         z = (START_GAP + 0.5) * d,
         mu = approach.viscosity,
@@ -232,4 +222,23 @@ pub fn gondret_st_5_no_rebound() -> Outcome {
     o.error = run.rise;
     o.seconds = clock.elapsed().as_secs_f64();
     o
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_cases_are_valid_at_their_stokes_numbers_and_release_the_sphere_above_the_floor() {
+        for (approach, st) in [(GONDRET_ST_100, 100.0), (GONDRET_ST_5, 5.2)] {
+            assert!((approach.stokes_number() - st).abs() < 0.05);
+            let case = Case::from_toml(&gondret_case(&approach), "gondret").expect("valid");
+            assert_eq!(case.grid.cells, [64, 64, 128]);
+            assert!((DIAMETER / case.grid.spacing[0] - 8.0).abs() < 1e-12);
+            let p = &case.particles[0];
+            let release = (START_GAP - RELEASE_GAP) * DIAMETER / approach.velocity;
+            let gap = p.position.z - p.radius() - release * approach.velocity;
+            assert!((gap / DIAMETER - RELEASE_GAP).abs() < 1e-9, "{gap}");
+        }
+    }
 }

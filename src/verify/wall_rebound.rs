@@ -11,10 +11,13 @@
 //! \times 16d$ of oil, $\rho_f = 953$ kg/m³, at $d/h = 8$. The sphere is towed down at
 //! $U_\text{in}$ from $5d$ above the floor (its wake develops over $3.5d$) and released $1.5d$
 //! above it, so it approaches at the velocity it had; gravity acts on it as in the experiment.
-//! The contact is stretched over ten fluid steps (collision time $10\Delta t$, the dry
+//! The contact is stretched over several fluid steps (collision time $10\Delta t$ for two such
+//! spheres, so $2^{1/5}\cdot 10\Delta t \approx 12\Delta t$ against the wall; the dry
 //! restitution kept, as Kempe & Fröhlich 2012 and Costa et al. 2015 do): the fluid then takes
 //! part in the reversal, where a contact shorter than one fluid step would turn the sphere
-//! round with the fluid around it still moving towards the wall.
+//! round with the fluid around it still moving towards the wall. At ten steps per collision,
+//! e_wet at St = 100 is not converged in Δt (0.780, 0.730, 0.667 at 50, 25, 12.5 µs;
+//! `docs/VALIDATION.md`): the case checks the band at Δt = 25 µs.
 
 use super::{closed_box, Curve, Outcome};
 use crate::config::Case;
@@ -171,7 +174,7 @@ fn outcome(
         passed,
         source: "Gondret, Lance & Petit 2002, Phys. Fluids 14, 643 (issue 5)".into(),
         detail: format!(
-            "St = {:.1}, d/h = 8, Δt = {:e} s, collision {STEPS_PER_COLLISION} steps; closest gap {:+.4} d, largest rise {:.4} d",
+            "St = {:.1}, d/h = 8, Δt = {:e} s, collision_time {STEPS_PER_COLLISION} Δt; closest gap {:+.4} d, largest rise {:.4} d",
             approach.stokes_number(),
             approach.step,
             run.closest,

@@ -8,8 +8,8 @@
 //! sphere placed before it (nearest periodic image). The placed spheres are binned, so an
 //! attempt checks only those in the neighbouring bins: the cost grows with the number of
 //! attempts, not with attempts times spheres (10 000 spheres at φ = 0.3 in 0.2 s). The spheres
-//! come out in bin order, neighbours close in memory (the contact loop over 10 000 spheres runs
-//! 20 % faster than in placement order).
+//! come out in bin order, neighbours close in memory (a packed bed of 10 000 spheres steps 12 %
+//! faster on one thread and 24 % on two than in placement order, `settle bench dem`).
 
 use super::{minimum_image, Motion, Particle};
 use crate::grid::{adjacent_cells, Grid};

@@ -41,7 +41,7 @@ const RELEASE_GAP: f64 = 1.5;
 pub struct Approach {
     pub viscosity: f64,
     pub velocity: f64,
-    /// $\Delta t$ [s]; the collision lasts ten of them.
+    /// $\Delta t$ [s]; `collision_time` is ten of them.
     pub step: f64,
     /// How long the sphere is followed after its release [s].
     pub followed: f64,

@@ -248,7 +248,7 @@ pub fn registry() -> Vec<Case> {
         Case {
             name: "gondret_st_100_rebound",
             quick: false,
-            summary: "steel sphere onto a wall in oil, St 100, d/h = 8 (wet restitution 0.6–0.8)",
+            summary: "steel sphere onto a wall in oil, St 100, d/h = 8, Δt 25 µs (e_wet 0.6–0.8; not Δt-converged)",
             run: gondret_st_100_rebound,
         },
         Case {

@@ -3,7 +3,7 @@
 
 use settle::verify::{
     array_drag, clift_grace_weber, gondret, shear_spin_ratio, ten_cate, HeldSphere, GONDRET_ST_100,
-    GONDRET_ST_5, NO_REBOUND_RISE, TEN_CATE_E1, TEN_CATE_E4,
+    GONDRET_ST_100_BAND, GONDRET_ST_5, NO_REBOUND_RISE, TEN_CATE_E1, TEN_CATE_E4,
 };
 
 /// Zick & Homsy 1982 (J. Fluid Mech. 115, 13), K = 4.292 at φ = 0.125. At d/h = 9.9 the
@@ -114,7 +114,7 @@ fn clift_grace_weber_re20_coarse() {
 fn gondret_st_100_rebound() {
     let run = gondret(&GONDRET_ST_100);
     assert!(
-        (0.6..=0.8).contains(&run.restitution),
+        GONDRET_ST_100_BAND.contains(&run.restitution),
         "e_wet = {}, closest gap {} d",
         run.restitution,
         run.closest

@@ -27,7 +27,7 @@ pub use settling::{
 pub use taylor_green::{taylor_green_spatial_order, taylor_green_temporal_order};
 pub use wall_rebound::{
     gondret, gondret_case, gondret_st_100_rebound, gondret_st_5_no_rebound, Approach, Rebound,
-    GONDRET_ST_100, GONDRET_ST_5, NO_REBOUND_RISE,
+    GONDRET_ST_100, GONDRET_ST_100_BAND, GONDRET_ST_5, NO_REBOUND_RISE,
 };
 pub use yield_stress::{
     bingham_arrest_and_startup, bingham_contrast_1e6, bingham_couette_linear, hb_poiseuille,

@@ -49,6 +49,11 @@ pub struct Approach {
 }
 
 impl Approach {
+    /// When the tow ends and the sphere is free, `RELEASE_GAP` diameters above the floor [s].
+    pub fn release_time(&self) -> f64 {
+        (START_GAP - RELEASE_GAP) * DIAMETER / self.velocity
+    }
+
     /// $\mathrm{St} = \rho_p U_\text{in} d/(9\mu)$.
     pub fn stokes_number(&self) -> f64 {
         SPHERE_DENSITY * self.velocity * DIAMETER / (9.0 * self.viscosity)
@@ -89,7 +94,7 @@ pub struct Rebound {
 /// The case as TOML.
 pub fn gondret_case(approach: &Approach) -> String {
     let d = DIAMETER;
-    let release = (START_GAP - RELEASE_GAP) * d / approach.velocity;
+    let release = approach.release_time();
     let walls = closed_box([8.0 * d, 8.0 * d, 16.0 * d], [64, 64, 128]);
     format!(
         r#"
@@ -130,7 +135,7 @@ friction = 0.1
 /// Runs `approach` from the tow to the end of the followed time.
 pub fn gondret(approach: &Approach) -> Rebound {
     let case = Case::from_toml(&gondret_case(approach), "gondret").expect("valid");
-    let release = (START_GAP - RELEASE_GAP) * DIAMETER / approach.velocity;
+    let release = approach.release_time();
     let end = release + approach.followed;
     let mut sim = Simulation::new(&case);
     let mut history = Vec::new();
@@ -189,11 +194,14 @@ fn outcome(
     }
 }
 
-/// `gondret_st_100_rebound`: e_wet in [0.6, 0.8].
+/// The wet restitution the experiments give at St ≈ 100.
+pub const GONDRET_ST_100_BAND: std::ops::RangeInclusive<f64> = 0.6..=0.8;
+
+/// `gondret_st_100_rebound`: e_wet in [`GONDRET_ST_100_BAND`].
 pub fn gondret_st_100_rebound() -> Outcome {
     let clock = Instant::now();
     let run = gondret(&GONDRET_ST_100);
-    let passed = (0.6..=0.8).contains(&run.restitution);
+    let passed = GONDRET_ST_100_BAND.contains(&run.restitution);
     let mut o = outcome(
         "gondret_st_100_rebound",
         &GONDRET_ST_100,
@@ -240,8 +248,7 @@ mod tests {
             assert_eq!(case.grid.cells, [64, 64, 128]);
             assert!((DIAMETER / case.grid.spacing[0] - 8.0).abs() < 1e-12);
             let p = &case.particles[0];
-            let release = (START_GAP - RELEASE_GAP) * DIAMETER / approach.velocity;
-            let gap = p.position.z - p.radius() - release * approach.velocity;
+            let gap = p.position.z - p.radius() - approach.release_time() * approach.velocity;
             assert!((gap / DIAMETER - RELEASE_GAP).abs() < 1e-9, "{gap}");
         }
     }

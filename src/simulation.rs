@@ -80,7 +80,7 @@ impl Simulation {
             )
         });
         let dem = case.contacts.as_ref().map(|c| {
-            let dem = c.dem(&case.grid, particles.len());
+            let dem = c.dem(&case.grid);
             let lubrication = Lubrication {
                 cutoff: 2.0 * case.grid.spacing[0],
                 roughness: DEFAULT_ROUGHNESS,

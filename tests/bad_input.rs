@@ -472,10 +472,10 @@ const CONTACT_CASES: &[(&str, &str, &str, &str)] = &[
         "materials[1].name must differ from materials[0].name",
     ),
     (
-        "a skin shorter than the lubrication cut-off",
+        "a zero skin",
         "steps_per_collision = 20",
-        "steps_per_collision = 20\nskin = 1e-3",
-        "contacts.skin must be ≥ 2Δx = 2e-3 m",
+        "steps_per_collision = 20\nskin = 0.0",
+        "contacts.skin must be > 0",
     ),
     (
         "a pipe across a wall axis",

@@ -80,13 +80,11 @@ fn impact(restitution: f64, speed: f64, steps_per_collision: f64, on_wall: bool)
         )
     };
     let mut particles = particles;
-    let count = particles.len();
     let mut dem = Dem::new(
         settings,
         vec![material(restitution, 0.0)],
         walls,
         open_box(1e-2),
-        count,
     );
     let dt = dem.time_step(&particles);
     let overlapping = |p: &[Particle]| {
@@ -176,7 +174,7 @@ fn a_sliding_sphere_ends_rolling_at_five_sevenths_of_its_speed() {
         impact_velocity: v0,
         skin: 0.2 * RADIUS,
     };
-    let mut dem = Dem::new(settings, vec![m], vec![floor()], open_box(1e-2), 1);
+    let mut dem = Dem::new(settings, vec![m], vec![floor()], open_box(1e-2));
     let dt = dem.time_step(&particles);
     let sliding_time = 2.0 * v0 / (7.0 * friction * 9.81);
     let steps = (3.0 * sliding_time / dt) as usize;
@@ -221,7 +219,7 @@ fn rolling_friction_decelerates_a_rolling_sphere_at_five_sevenths_of_mu_r_g() {
         impact_velocity: v0,
         skin: 0.2 * RADIUS,
     };
-    let mut dem = Dem::new(settings, vec![m], vec![floor()], open_box(1e-2), 1);
+    let mut dem = Dem::new(settings, vec![m], vec![floor()], open_box(1e-2));
     let dt = dem.time_step(&particles);
     let (settle_time, window) = (0.002, 0.02);
     let mut t = 0.0;
@@ -286,13 +284,7 @@ fn an_elastic_frictionless_box_of_1000_spheres_conserves_energy_over_1e5_steps()
         impact_velocity: 0.5,
         skin: 0.2 * RADIUS,
     };
-    let mut dem = Dem::new(
-        settings,
-        vec![material(1.0, 0.0)],
-        walls,
-        open_box(size),
-        particles.len(),
-    );
+    let mut dem = Dem::new(settings, vec![material(1.0, 0.0)], walls, open_box(size));
     let dt = dem.time_step(&particles);
     let g = Vector3::zeros();
     dem.contact_loads(&particles);
@@ -353,13 +345,7 @@ fn a_poured_packing_of_1000_spheres_comes_to_rest_in_the_random_packing_range() 
         impact_velocity: 1.0,
         skin: 0.1 * d,
     };
-    let mut dem = Dem::new(
-        settings,
-        vec![material(0.5, 0.5)],
-        vec![floor()],
-        domain,
-        particles.len(),
-    );
+    let mut dem = Dem::new(settings, vec![material(0.5, 0.5)], vec![floor()], domain);
     let dt = dem.time_step(&particles);
     let g = Vector3::new(0.0, 0.0, -9.81);
     let mut time = 0.0;

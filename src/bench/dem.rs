@@ -77,7 +77,7 @@ fn pour(n: usize) -> Result<(f64, Vec<Particle>), String> {
     Ok((height, particles))
 }
 
-fn dem(height: f64, count: usize) -> Dem {
+fn dem(height: f64) -> Dem {
     let plane = |z: f64, up: f64| Wall {
         shape: WallShape::Plane {
             point: Vector3::new(0.0, 0.0, z),
@@ -99,24 +99,19 @@ fn dem(height: f64, count: usize) -> Dem {
             length: [WIDTH, WIDTH, height],
             periodic: [true, true, false],
         },
-        count,
     )
 }
 
 /// Times `steps` steps of the pour of about `particles` spheres after `warmup` untimed ones.
 pub fn bench_dem(particles: usize, steps: usize, warmup: usize) -> Result<DemBench, String> {
     let (height, mut spheres) = pour(particles)?;
-    let mut dem = dem(height, spheres.len());
+    let mut dem = dem(height);
     let dt = dem.time_step(&spheres);
     let g = Vector3::new(0.0, 0.0, -9.81);
-    for _ in 0..warmup {
-        dem.step(&mut spheres, &[], g, dt, None);
-    }
+    dem.steps(&mut spheres, &[], g, dt, warmup, None);
     let builds = dem.neighbour_builds();
     let clock = Instant::now();
-    for _ in 0..steps {
-        dem.step(&mut spheres, &[], g, dt, None);
-    }
+    dem.steps(&mut spheres, &[], g, dt, steps, None);
     let seconds = clock.elapsed().as_secs_f64();
     Ok(DemBench {
         particles: spheres.len(),
@@ -139,7 +134,7 @@ pub fn liggghts_case(
     warmup: usize,
 ) -> Result<(String, String), String> {
     let (height, spheres) = pour(particles)?;
-    let dt = dem(height, spheres.len()).time_step(&spheres);
+    let dt = dem(height).time_step(&spheres);
     let mut data = format!(
         "settle bench dem: {n} spheres\n\n{n} atoms\n1 atom types\n\n0 {w:e} xlo xhi\n0 {w:e} ylo yhi\n0 {h:e} zlo zhi\n\nAtoms\n\n",
         n = spheres.len(),

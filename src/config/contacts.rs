@@ -9,8 +9,9 @@
 //! gives two of the case's smallest spheres that Hertz contact time at `impact_velocity`
 //! (written back as `young_modulus`). `[contacts]`: `steps_per_collision` ≥ 10 (default 20);
 //! `impact_velocity` > 0 [m/s] (default $\sqrt{2|\mathbf g|H}$, free fall over the domain's
-//! height $H$ along gravity; required without gravity); `skin` [m] ≥ 2Δx, the lubrication
-//! cut-off (default a quarter of the smallest diameter, at least 2Δx); `wall_material` names the material of the domain's non-periodic
+//! height $H$ along gravity; required without gravity); `skin` [m] > 0, the Verlet skin
+//! of the neighbour list, which lists every pair within the lubrication's cut-off plus the
+//! skin (default a quarter of the smallest diameter, at least the cut-off 2Δx); `wall_material` names the material of the domain's non-periodic
 //! faces (default: the only material); an optional `[contacts.pipe]` with `axis` (a periodic
 //! axis), `centre` (the two other coordinates, in axis order), `radius` and `material` (default
 //! `wall_material`) that fits in the cross-section and holds every sphere. A sphere's
@@ -75,14 +76,13 @@ impl ContactSetup {
 }
 
 impl ContactSetup {
-    /// The contact model of `count` spheres in `grid`'s domain.
-    pub fn dem(&self, grid: &Grid, count: usize) -> crate::dem::Dem {
+    /// The contact model of the spheres in `grid`'s domain.
+    pub fn dem(&self, grid: &Grid) -> crate::dem::Dem {
         crate::dem::Dem::new(
             self.settings,
             self.materials.iter().map(|(_, m)| *m).collect(),
             self.walls(grid),
             contact_domain(grid),
-            count,
         )
     }
 }
@@ -288,13 +288,6 @@ fn settings(
         None if d_min.is_finite() => (0.25 * d_min).max(cutoff),
         None => cutoff.max(1e-3 * grid.spacing.iter().cloned().fold(0.0, f64::max)),
     };
-    if skin < cutoff * (1.0 - 1e-12) {
-        return Err(ck.invalid(
-            "contacts.skin",
-            &format!("be ≥ 2Δx = {cutoff:e} m, the lubrication cut-off, so that every lubricated gap is listed"),
-            skin,
-        ));
-    }
     Ok(DemSettings {
         steps_per_collision: steps,
         impact_velocity,

@@ -1,9 +1,11 @@
 //! Neighbour search: a Verlet list with a skin, built from a cell list.
 //!
-//! The list holds every pair $i < j$ with $|\mathbf x_i - \mathbf x_j| < r_i + r_j + s$ (nearest
-//! periodic image), $s$ the skin. It stays valid until some sphere has moved more than $s/2$
-//! since the build; then it is rebuilt. The build bins the centres into cells at least
-//! $2r_\text{max} + s$ wide, so every listed pair lies in the same or adjacent cells, whatever
+//! The list holds every pair $i < j$ with $|\mathbf x_i - \mathbf x_j| < r_i + r_j + g_r + s$
+//! (nearest periodic image), $g_r$ the reach of the surface forces (the lubrication's cut-off
+//! gap, or 0 for contacts alone) and $s$ the skin. It stays valid until some sphere has moved
+//! more than $s/2$ since the build (two spheres then close by at most $s$, so every gap below
+//! $g_r$ is listed), or the reach changes; then it is rebuilt. The build bins the centres into
+//! cells at least $2r_\text{max} + g_r + s$ wide, so every listed pair lies in the same or adjacent cells, whatever
 //! the size ratio, and costs $O(N)$ for a bounded number of spheres per cell. The pairs come out
 //! sorted by $(i, j)$, independent of the thread count.
 
@@ -78,6 +80,8 @@ pub struct NeighbourList {
     first: Vec<usize>,
     /// Centres at the last build.
     reference: Vec<Vector3<f64>>,
+    /// $g_r$ of the last build [m].
+    reach: f64,
     /// Builds so far.
     pub builds: u64,
 }
@@ -90,15 +94,23 @@ impl NeighbourList {
             memberships: Vec::new(),
             first: Vec::new(),
             reference: Vec::new(),
+            reach: 0.0,
             builds: 0,
         }
     }
 
-    /// Rebuilds the list if a sphere moved more than half the skin since the last build (or the
-    /// number of spheres changed); returns the previous list if it did.
-    pub fn update(&mut self, domain: &Domain, spheres: &[Sphere]) -> Option<Vec<(u32, u32)>> {
+    /// Rebuilds the list for surface forces of reach `reach` if a sphere moved more than half
+    /// the skin since the last build (or the number of spheres or the reach changed); returns
+    /// the previous list if it did.
+    pub fn update(
+        &mut self,
+        domain: &Domain,
+        spheres: &[Sphere],
+        reach: f64,
+    ) -> Option<Vec<(u32, u32)>> {
         let limit = (0.5 * self.skin).powi(2);
         let stale = self.reference.len() != spheres.len()
+            || self.reach != reach
             || self
                 .reference
                 .par_iter()
@@ -107,7 +119,7 @@ impl NeighbourList {
                 .any(|(then, now)| domain.minimum_image(now.centre - then).norm_squared() > limit);
         stale.then(|| {
             let previous = std::mem::take(&mut self.pairs);
-            self.build(domain, spheres);
+            self.build(domain, spheres, reach);
             previous
         })
     }
@@ -140,12 +152,14 @@ impl NeighbourList {
         }
     }
 
-    fn build(&mut self, domain: &Domain, spheres: &[Sphere]) {
+    fn build(&mut self, domain: &Domain, spheres: &[Sphere], reach: f64) {
         self.reference.clear();
         self.reference.extend(spheres.iter().map(|s| s.centre));
+        self.reach = reach;
         self.builds += 1;
         let r_max = spheres.iter().map(|s| s.radius).fold(0.0, f64::max);
-        let width = 2.0 * r_max + self.skin;
+        let margin = reach + self.skin;
+        let width = 2.0 * r_max + margin;
         let counts: [usize; 3] =
             std::array::from_fn(|a| ((domain.length[a] / width).floor() as usize).max(1));
         let cell_of = |x: &Vector3<f64>| -> [usize; 3] {
@@ -177,7 +191,6 @@ impl NeighbourList {
             fill[c] += 1;
         }
         let around = |a: usize, c: usize| adjacent_cells(c, counts[a], domain.periodic[a]);
-        let skin = self.skin;
         self.pairs = (0..spheres.len())
             .into_par_iter()
             .flat_map_iter(|i| {
@@ -195,7 +208,7 @@ impl NeighbourList {
                                 }
                                 let b = &spheres[j_index];
                                 let d = domain.minimum_image(a.centre - b.centre);
-                                if d.norm() < a.radius + b.radius + skin {
+                                if d.norm() < a.radius + b.radius + margin {
                                     found.push((i as u32, j));
                                 }
                             }
@@ -250,7 +263,7 @@ mod tests {
                 .collect()
         };
         let mut list = NeighbourList::new(0.05);
-        assert!(list.update(&domain, &spheres(&x)).is_some());
+        assert!(list.update(&domain, &spheres(&x), 0.0).is_some());
         let expected = brute_force(&domain, &x, &r, 0.05);
         assert!(expected.len() > 100);
         assert_eq!(list.pairs, expected);
@@ -268,9 +281,12 @@ mod tests {
         // A small move keeps the list; a move past half the skin rebuilds it.
         let mut moved = x.clone();
         moved[3].x += 0.02;
-        assert!(list.update(&domain, &spheres(&moved)).is_none());
+        assert!(list.update(&domain, &spheres(&moved), 0.0).is_none());
         moved[3].x += 0.01;
-        assert_eq!(list.update(&domain, &spheres(&moved)), Some(expected));
+        assert_eq!(list.update(&domain, &spheres(&moved), 0.0), Some(expected));
+        // A reach widens the list by itself.
+        assert!(list.update(&domain, &spheres(&moved), 0.03).is_some());
+        assert_eq!(list.pairs, brute_force(&domain, &moved, &r, 0.08));
     }
 
     #[test]
@@ -285,7 +301,7 @@ mod tests {
             radius: 0.2,
         };
         let mut list = NeighbourList::new(0.01);
-        list.update(&domain, &[sphere(0.05), sphere(0.95)]);
+        list.update(&domain, &[sphere(0.05), sphere(0.95)], 0.0);
         assert_eq!(list.pairs, vec![(0, 1)]);
     }
 }

@@ -10,8 +10,8 @@
 //!   \mathbf U^{k+1} = \mathbf U^{k+1/2} + \tfrac{\Delta t}2\,\mathbf a^{k+1},\qquad
 //!   \mathbf a^k = (\mathbf F_c^k + \mathbf F_e)/m + \mathbf g,$$
 //!
-//! likewise $\boldsymbol\Omega$ with the torques and $J = md^2/10$, the orientation turned by
-//! $\Delta t\,\boldsymbol\Omega^{k+1/2}$; $\mathbf F_c^{k+1}$ is evaluated at $\mathbf X^{k+1}$
+//! likewise $\boldsymbol\Omega$ with the torques and $J = md^2/10$ (a sphere's orientation is
+//! not tracked); $\mathbf F_c^{k+1}$ is evaluated at $\mathbf X^{k+1}$
 //! with the half-step velocities (as LIGGGHTS' `fix nve/sphere`). Fixed spheres stay put and
 //! prescribed ones move at their velocity; both push on the others.
 //!
@@ -20,18 +20,22 @@
 //! their walls, at the reference impact speed $v_0$ of the settings, and $N_c$ sub-steps per
 //! collision (default 20). $t_c \propto v_0^{-1/5}$, so a generous $v_0$ costs little.
 //!
-//! Contact loads are summed wall by wall and then in the sorted pair order, so a run gives the
-//! same result on any number of threads: one thread adds each pair's load as it goes; several
-//! compute the pairs' loads in parallel, then each sphere gathers its own in the pairs' order.
+//! **The loops.** A call of [`Dem::steps`] packs the spheres (`packed`), steps the packed
+//! copies and writes them back at the end. Sphere pairs come from the Verlet list
+//! (`neighbours`); the walls are tried only for the spheres within the reach and the skin of
+//! one when the list was built. Contact loads are summed wall by wall and then in the sorted
+//! pair order, so a run gives the same result on any number of threads: one thread adds each
+//! pair's load as it goes; several compute the pairs' loads in parallel, then each sphere
+//! gathers its own in the pairs' order.
 
 use super::hertz_mindlin::{contact_force, normal_energy, Touch};
 use super::lubrication::Lubricant;
 use super::material::{Material, Mixture, PairConstants};
 use super::neighbours::{Domain, NeighbourList};
-use super::packed::{Body, Sphere, Velocities};
+use super::packed::{Body, Mobility, Sphere, Velocities};
 use super::walls::Wall;
-use crate::particles::{HydrodynamicLoad, Motion, Particle};
-use nalgebra::{UnitQuaternion, Vector3};
+use crate::particles::{HydrodynamicLoad, Particle};
+use nalgebra::Vector3;
 use rayon::prelude::*;
 
 /// Fewest items a parallel task takes (smaller loops run on one thread).
@@ -124,7 +128,10 @@ pub struct Dem {
     pair_springs: Vec<Vector3<f64>>,
     /// Pairs in contact after the last evaluation.
     touching: usize,
-    /// Tangential spring of each sphere on each wall (zero when apart).
+    /// The spheres whose surface was within the reach and the skin of some wall at the last
+    /// build of the neighbour list (sorted): no other can touch a wall before the next build.
+    near_walls: Vec<u32>,
+    /// Tangential spring of each of them on each wall (zero when apart), `walls` per sphere.
     wall_springs: Vec<Vector3<f64>>,
     /// $\mathbf F_c$ at the current positions, once evaluated.
     loads: Option<Vec<ContactLoad>>,
@@ -142,6 +149,8 @@ struct Workspace {
     results: Vec<Option<PairResult>>,
     /// The spent loads (their storage is reused).
     loads: Vec<ContactLoad>,
+    /// The wall loads of the spheres near the walls, in their order.
+    wall_loads: Vec<ContactLoad>,
     /// The springs carried over a rebuild of the neighbour list.
     springs: Vec<Vector3<f64>>,
 }
@@ -163,32 +172,13 @@ struct PairResult {
     torque_j: Vector3<f64>,
 }
 
-/// `q` turned by the rotation vector `theta`. Contact sub-steps turn a sphere by far less than
-/// 0.01 rad, where the series of $\cos(\theta/2)$ and $\sin(\theta/2)/\theta$ to
-/// $O(\theta^4)$ is exact to rounding (and avoids the trigonometry).
-fn turn(q: &UnitQuaternion<f64>, theta: &Vector3<f64>) -> UnitQuaternion<f64> {
-    let t2 = theta.norm_squared();
-    if t2 > 1e-4 {
-        return UnitQuaternion::from_scaled_axis(*theta) * q;
-    }
-    let (w, s) = (
-        1.0 - t2 / 8.0 + t2 * t2 / 384.0,
-        0.5 - t2 / 48.0 + t2 * t2 / 3840.0,
-    );
-    let increment = nalgebra::Quaternion::new(w, s * theta.x, s * theta.y, s * theta.z);
-    // Both factors are unit to rounding; one Newton step for 1/|q| removes the drift.
-    let product = increment * q.into_inner();
-    UnitQuaternion::new_unchecked(product * (1.5 - 0.5 * product.norm_squared()))
-}
-
 impl Dem {
-    /// The contact model of `count` spheres.
+    /// The contact model of spheres of `materials` in `domain` between `walls`.
     pub fn new(
         settings: DemSettings,
         materials: Vec<Material>,
         walls: Vec<Wall>,
         domain: Domain,
-        count: usize,
     ) -> Self {
         let n = materials.len();
         let mixtures = (0..n * n)
@@ -199,7 +189,8 @@ impl Dem {
             settings,
             mixtures,
             materials,
-            wall_springs: vec![Vector3::zeros(); count * walls.len()],
+            near_walls: Vec::new(),
+            wall_springs: Vec::new(),
             walls,
             domain,
             pair_springs: Vec::new(),
@@ -225,7 +216,7 @@ impl Dem {
 
     fn pair_constants(&self, a: (&Sphere, &Body), b: (&Sphere, &Body)) -> PairConstants {
         PairConstants::sphere_pair(
-            self.mixture(a.1.material, b.1.material),
+            self.mixture(a.1.material as usize, b.1.material as usize),
             (a.0.radius, a.1.mass),
             (b.0.radius, b.1.mass),
         )
@@ -233,7 +224,7 @@ impl Dem {
 
     fn wall_constants(&self, sphere: &Sphere, body: &Body, wall: &Wall) -> PairConstants {
         PairConstants::sphere_wall(
-            self.mixture(body.material, wall.material),
+            self.mixture(body.material as usize, wall.material),
             (sphere.radius, body.mass),
             wall.curvature(),
         )
@@ -262,6 +253,20 @@ impl Dem {
         work.bodies.extend(particles.iter().map(Body::of));
     }
 
+    /// Writes the packed motion back into `particles`.
+    fn unpack(&self, particles: &mut [Particle]) {
+        let work = &self.work;
+        particles
+            .par_iter_mut()
+            .zip(work.spheres.par_iter().zip(&work.bodies))
+            .with_min_len(MIN_CHUNK)
+            .for_each(|(p, (sphere, body))| {
+                p.position = sphere.centre;
+                p.velocity = body.velocities.linear;
+                p.angular_velocity = body.velocities.angular;
+            });
+    }
+
     /// $\Delta t_\text{DEM}$ for `particles` (see the module doc) [s].
     pub fn time_step(&self, particles: &[Particle]) -> f64 {
         // The smallest sphere of each material present (t_c grows with the size).
@@ -287,13 +292,16 @@ impl Dem {
         shortest / self.settings.steps_per_collision
     }
 
-    /// Refreshes the neighbour list for the packed spheres, carrying the springs of the pairs
-    /// that stay listed over a rebuild (both lists are sorted).
-    fn update_neighbours(&mut self) {
+    /// Refreshes the neighbour list for the packed spheres and surface forces of reach `reach`,
+    /// carrying the springs of the pairs that stay listed over a rebuild (both lists are
+    /// sorted), and lists the spheres near the walls with it.
+    fn update_neighbours(&mut self, reach: f64) {
         let work = &mut self.work;
-        let Some(old) = self.neighbours.update(&self.domain, &work.spheres) else {
+        let Some(old) = self.neighbours.update(&self.domain, &work.spheres, reach) else {
             return;
         };
+        self.list_near_walls(reach);
+        let work = &mut self.work;
         let springs = &mut work.springs;
         springs.clear();
         let mut k = 0;
@@ -311,21 +319,57 @@ impl Dem {
         std::mem::swap(&mut self.pair_springs, springs);
     }
 
+    /// Lists the spheres within `reach` and the skin of a wall (a wall stays put and a sphere
+    /// moves at most half the skin before the next build), carrying the springs of those that
+    /// stay listed; a sphere that leaves the list is apart, and its springs go with it.
+    fn list_near_walls(&mut self, reach: f64) {
+        let walls = self.walls.len();
+        let margin = reach + self.settings.skin;
+        let this = &*self;
+        let near: Vec<u32> = self
+            .work
+            .spheres
+            .par_iter()
+            .enumerate()
+            .with_min_len(MIN_CHUNK)
+            .filter(|(_, s)| {
+                this.walls
+                    .iter()
+                    .any(|w| w.locate(&s.centre).distance - s.radius < margin)
+            })
+            .map(|(i, _)| i as u32)
+            .collect();
+        let mut springs = Vec::with_capacity(near.len() * walls);
+        let mut k = 0;
+        for i in &near {
+            while k < self.near_walls.len() && self.near_walls[k] < *i {
+                k += 1;
+            }
+            if k < self.near_walls.len() && self.near_walls[k] == *i {
+                springs.extend_from_slice(&self.wall_springs[k * walls..(k + 1) * walls]);
+            } else {
+                springs.resize(springs.len() + walls, Vector3::zeros());
+            }
+        }
+        self.near_walls = near;
+        self.wall_springs = springs;
+    }
+
     /// Evaluates $\mathbf F_c$ at the packed positions, the dampers at the packed damping
     /// velocities, and advances the tangential springs by the displacement over `dt` at the
     /// drift velocities; into `loads` (resized).
     fn evaluate(&mut self, dt: f64, lubricant: Option<&Lubricant>, loads: &mut Vec<ContactLoad>) {
-        self.update_neighbours();
+        let reach = lubricant.map_or(0.0, |l| l.settings.cutoff);
+        self.update_neighbours(reach);
         let mut work = std::mem::take(&mut self.work);
         let packed = Packed {
             spheres: &work.spheres,
             bodies: &work.bodies,
         };
-        self.wall_loads(packed, dt, lubricant, loads);
+        self.wall_loads(packed, dt, lubricant, loads, &mut work.wall_loads);
         let mut springs = std::mem::take(&mut self.pair_springs);
         let this = &*self;
         let pairs = &self.neighbours.pairs;
-        let reach = lubricant.map_or(0.0, |l| l.settings.cutoff);
         let mut touching = 0;
         if rayon::current_num_threads() == 1 {
             for (&(i, j), spring) in pairs.iter().zip(springs.iter_mut()) {
@@ -449,7 +493,7 @@ impl Dem {
             overlap,
             normal: n,
             relative_velocity: surface(da, db),
-            displacement: dt * surface(&body_a.drift, &body_b.drift),
+            displacement: dt * surface(&body_a.velocities, &body_b.velocities),
             relative_spin: da.angular - db.angular,
         };
         let f = contact_force(&pair, &touch, spring);
@@ -464,30 +508,28 @@ impl Dem {
         })
     }
 
-    /// The wall part of $\mathbf F_c$, sphere by sphere, into `loads` (resized).
+    /// The wall part of $\mathbf F_c$, sphere by sphere, into `loads` (resized; zero for the
+    /// spheres far from the walls).
     fn wall_loads(
         &mut self,
         packed: Packed,
         dt: f64,
         lubricant: Option<&Lubricant>,
         loads: &mut Vec<ContactLoad>,
+        near_loads: &mut Vec<ContactLoad>,
     ) {
+        loads.clear();
         loads.resize(packed.spheres.len(), ContactLoad::default());
         let walls = self.walls.len();
-        if walls == 0 {
-            loads.fill(ContactLoad::default());
-            return;
-        }
         let mut springs = std::mem::take(&mut self.wall_springs);
-        springs.resize(packed.spheres.len() * walls, Vector3::zeros());
         let this = &*self;
-        loads
-            .par_iter_mut()
-            .zip(springs.par_chunks_mut(walls))
-            .zip(packed.spheres.par_iter().zip(packed.bodies))
+        self.near_walls
+            .par_iter()
+            .zip(springs.par_chunks_mut(walls.max(1)))
             .with_min_len(MIN_CHUNK)
-            .for_each(|((load, springs), (sphere, body))| {
-                *load = ContactLoad::default();
+            .map(|(&i, springs)| {
+                let (sphere, body) = (&packed.spheres[i as usize], &packed.bodies[i as usize]);
+                let mut load = ContactLoad::default();
                 for (wall, spring) in this.walls.iter().zip(springs.iter_mut()) {
                     let at = wall.locate(&sphere.centre);
                     let overlap = sphere.radius - at.distance;
@@ -516,7 +558,7 @@ impl Dem {
                         overlap,
                         normal: at.normal,
                         relative_velocity: damp.at(&lever) - wall.velocity,
-                        displacement: dt * (body.drift.at(&lever) - wall.velocity),
+                        displacement: dt * (body.velocities.at(&lever) - wall.velocity),
                         relative_spin: damp.angular,
                     };
                     let pair = this.wall_constants(sphere, body, wall);
@@ -524,7 +566,12 @@ impl Dem {
                     load.force += f.force;
                     load.torque += lever.cross(&f.tangential) + f.rolling_torque;
                 }
-            });
+                load
+            })
+            .collect_into_vec(near_loads);
+        for (&i, load) in self.near_walls.iter().zip(near_loads.iter()) {
+            loads[i as usize] = *load;
+        }
         self.wall_springs = springs;
     }
 
@@ -539,53 +586,73 @@ impl Dem {
         dt: f64,
         lubricant: Option<&Lubricant>,
     ) {
-        let loads = match self.loads.take() {
+        self.steps(particles, external, g, dt, 1, lubricant);
+    }
+
+    /// `count` steps of [`Dem::step`] on the packed spheres: `particles` are read before the
+    /// first and written after the last.
+    pub fn steps(
+        &mut self,
+        particles: &mut [Particle],
+        external: &[HydrodynamicLoad],
+        g: Vector3<f64>,
+        dt: f64,
+        count: usize,
+        lubricant: Option<&Lubricant>,
+    ) {
+        self.pack(particles);
+        let mut loads = match self.loads.take() {
             Some(loads) => loads,
-            None => self.evaluate_now(particles),
+            None => self.packed_loads(),
         };
+        for _ in 0..count {
+            loads = self.packed_step(loads, external, g, dt, lubricant);
+        }
+        self.loads = Some(loads);
+        self.unpack(particles);
+    }
+
+    /// One step of the packed spheres from the contact `loads` at their positions; returns
+    /// those at the new positions.
+    fn packed_step(
+        &mut self,
+        loads: Vec<ContactLoad>,
+        external: &[HydrodynamicLoad],
+        g: Vector3<f64>,
+        dt: f64,
+        lubricant: Option<&Lubricant>,
+    ) -> Vec<ContactLoad> {
         // Kick and drift in one pass. The dampers see the end-of-step velocities, predicted
         // with the old accelerations (with the half-step ones the dissipation would be only
         // first order in Δt): a second half kick of the same size.
         let domain = self.domain;
-        // The drift below refreshes the packed centres and velocities; radii, masses and
-        // materials stay as packed (a run's spheres keep theirs).
-        if self.work.spheres.len() != particles.len() {
-            self.pack(particles);
-        }
-        let (mut spheres, mut bodies) = (
-            std::mem::take(&mut self.work.spheres),
-            std::mem::take(&mut self.work.bodies),
-        );
-        particles
+        let work = &mut self.work;
+        work.spheres
             .par_iter_mut()
-            .zip(spheres.par_iter_mut().zip(bodies.par_iter_mut()))
+            .zip(work.bodies.par_iter_mut())
             .zip(loads.par_iter())
             .enumerate()
             .with_min_len(MIN_CHUNK)
-            .for_each(|(i, ((p, (sphere, body)), c))| {
-                let (mut dv, mut dw) = (Vector3::zeros(), Vector3::zeros());
-                if p.motion == Motion::Free {
-                    (dv, dw) = increments(p, body.mass, c, external.get(i), g, 0.5 * dt);
-                    p.velocity += dv;
-                    p.angular_velocity += dw;
+            .for_each(|(i, ((sphere, body), c))| {
+                let mut change = Velocities::default();
+                if body.mobility == Mobility::Free {
+                    change = body.increment(total_load(c, external.get(i)), g, 0.5 * dt);
+                    body.velocities.linear += change.linear;
+                    body.velocities.angular += change.angular;
                 }
-                if p.motion != Motion::Fixed {
-                    p.position = domain.wrap(p.position + dt * p.velocity);
-                    p.orientation = turn(&p.orientation, &(dt * p.angular_velocity));
+                let v = body.velocities;
+                if body.mobility != Mobility::Fixed {
+                    sphere.centre = domain.wrap(sphere.centre + dt * v.linear);
                 }
-                sphere.centre = p.position;
-                body.drift = Velocities::of(p);
                 body.damping = Velocities {
-                    linear: p.velocity + dv,
-                    angular: p.angular_velocity + dw,
+                    linear: v.linear + change.linear,
+                    angular: v.angular + change.angular,
                 };
             });
-        self.work.spheres = spheres;
-        self.work.bodies = bodies;
         let mut next = std::mem::replace(&mut self.work.loads, loads);
         self.evaluate(dt, lubricant, &mut next);
-        kick(particles, &self.work.bodies, &next, external, g, 0.5 * dt);
-        self.loads = Some(next);
+        kick(&mut self.work.bodies, &next, external, g, 0.5 * dt);
+        next
     }
 
     /// Advances `particles` over a fluid step `dt` in equal sub-steps no longer than
@@ -604,9 +671,7 @@ impl Dem {
             longest = longest.min(self.lubrication_step(particles, lubricant));
         }
         let count = (dt / longest).ceil().max(1.0) as usize;
-        for _ in 0..count {
-            self.step(particles, external, g, dt / count as f64, lubricant);
-        }
+        self.steps(particles, external, g, dt / count as f64, count, lubricant);
         count
     }
 
@@ -614,7 +679,7 @@ impl Dem {
     /// the skin, each at the apparent viscosity in its middle now [s].
     fn lubrication_step(&mut self, particles: &[Particle], lubricant: &Lubricant) -> f64 {
         self.pack(particles);
-        self.update_neighbours();
+        self.update_neighbours(lubricant.settings.cutoff);
         let reach = lubricant.settings.cutoff + self.settings.skin;
         let this = &*self;
         let (spheres, bodies) = (&self.work.spheres, &self.work.bodies);
@@ -660,11 +725,16 @@ impl Dem {
         pairs.min(walls)
     }
 
-    fn evaluate_now(&mut self, particles: &[Particle]) -> Vec<ContactLoad> {
-        self.pack(particles);
+    /// The contact loads at the packed positions, without stepping.
+    fn packed_loads(&mut self) -> Vec<ContactLoad> {
         let mut loads = Vec::new();
         self.evaluate(0.0, None, &mut loads);
         loads
+    }
+
+    fn evaluate_now(&mut self, particles: &[Particle]) -> Vec<ContactLoad> {
+        self.pack(particles);
+        self.packed_loads()
     }
 
     /// The current contact loads (evaluated now if no step has been taken).
@@ -740,56 +810,36 @@ impl Dem {
     }
 }
 
-/// $\tau(\mathbf F/m + \mathbf g)$ and $\tau\mathbf T/J$ of sphere `p` of mass `m`.
-fn increments(
-    p: &Particle,
-    m: f64,
+/// The contact load `c` plus the `external` one, as (force, torque).
+#[inline(always)]
+fn total_load(
     c: &ContactLoad,
     external: Option<&HydrodynamicLoad>,
-    g: Vector3<f64>,
-    tau: f64,
 ) -> (Vector3<f64>, Vector3<f64>) {
-    let j = m * p.diameter * p.diameter / 10.0;
-    let (force, torque) = external.map_or((c.force, c.torque), |e| {
+    external.map_or((c.force, c.torque), |e| {
         (c.force + e.force, c.torque + e.torque)
-    });
-    (tau * (force / m + g), tau * torque / j)
+    })
 }
 
 /// $\mathbf U \mathrel{+}= \tau(\mathbf F/m + \mathbf g)$, $\boldsymbol\Omega \mathrel{+}=
 /// \tau\mathbf T/J$ for the free spheres.
 fn kick(
-    particles: &mut [Particle],
-    bodies: &[Body],
+    bodies: &mut [Body],
     contact: &[ContactLoad],
     external: &[HydrodynamicLoad],
     g: Vector3<f64>,
     tau: f64,
 ) {
-    particles
+    bodies
         .par_iter_mut()
-        .zip(bodies.par_iter().zip(contact))
+        .zip(contact)
         .enumerate()
         .with_min_len(MIN_CHUNK)
-        .for_each(|(i, (p, (body, c)))| {
-            if p.motion == Motion::Free {
-                let (dv, dw) = increments(p, body.mass, c, external.get(i), g, tau);
-                p.velocity += dv;
-                p.angular_velocity += dw;
+        .for_each(|(i, (body, c))| {
+            if body.mobility == Mobility::Free {
+                let change = body.increment(total_load(c, external.get(i)), g, tau);
+                body.velocities.linear += change.linear;
+                body.velocities.angular += change.angular;
             }
         });
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_series_turn_matches_the_exact_rotation() {
-        let q = UnitQuaternion::from_scaled_axis(Vector3::new(0.3, -1.2, 0.5));
-        for theta in [Vector3::new(1e-3, 2e-3, -5e-3), Vector3::new(0.2, 0.1, 0.0)] {
-            let exact = UnitQuaternion::from_scaled_axis(theta) * q;
-            assert!(turn(&q, &theta).angle_to(&exact) < 1e-14, "{theta:?}");
-        }
-    }
 }

@@ -12,7 +12,7 @@ pub use gaps::{closest_approach, minimum_image, Approach, Between};
 pub use placement::{place_random, PlacementError, Species};
 pub use rigid_body::{advance, HydrodynamicLoad};
 
-use nalgebra::{UnitQuaternion, Vector3};
+use nalgebra::Vector3;
 
 /// How a sphere moves.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -55,15 +55,13 @@ pub struct Particle {
     pub velocity: Vector3<f64>,
     /// [rad/s].
     pub angular_velocity: Vector3<f64>,
-    /// Rotation from the body frame to the lab frame.
-    pub orientation: UnitQuaternion<f64>,
     pub motion: Motion,
     /// Index of its contact material (`dem`; 0 when the case has no contacts).
     pub material: usize,
 }
 
 impl Particle {
-    /// A sphere at rest (or at its prescribed velocity) at `position`, unrotated.
+    /// A sphere at rest (or at its prescribed velocity) at `position`.
     pub fn new(diameter: f64, density: f64, position: Vector3<f64>, motion: Motion) -> Self {
         let (velocity, angular_velocity) = match motion {
             Motion::Prescribed {
@@ -79,7 +77,6 @@ impl Particle {
             position,
             velocity,
             angular_velocity,
-            orientation: UnitQuaternion::identity(),
             motion,
             material: 0,
         }

@@ -17,12 +17,11 @@
 //! gradient and acts on the sphere through $\mathbf F_l$). Keeping the inner-fluid term is what
 //! keeps density ratios near one stable. Time integration: $\mathbf U^{n+1} = \mathbf U^n +
 //! \Delta t\,(\mathbf F_h/m + \mathbf g)$, $\mathbf X^{n+1} = \mathbf X^n +
-//! \tfrac12\Delta t(\mathbf U^n + \mathbf U^{n+1})$, likewise $\boldsymbol\Omega$, and the
-//! orientation turned by the rotation vector $\tfrac12\Delta t(\boldsymbol\Omega^n +
-//! \boldsymbol\Omega^{n+1})$.
+//! \tfrac12\Delta t(\mathbf U^n + \mathbf U^{n+1})$, likewise $\boldsymbol\Omega$. A sphere's
+//! orientation is not tracked: nothing it feels or exerts depends on it.
 
 use super::{Motion, Particle};
-use nalgebra::{UnitQuaternion, Vector3};
+use nalgebra::Vector3;
 
 /// The fluid's force [N] and torque about the centre [N m] on one sphere.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -47,8 +46,6 @@ pub fn advance(particle: &mut Particle, load: &HydrodynamicLoad, g: Vector3<f64>
         } => (velocity, angular_velocity),
     };
     particle.position += 0.5 * dt * (particle.velocity + velocity);
-    let turn = 0.5 * dt * (particle.angular_velocity + angular_velocity);
-    particle.orientation = UnitQuaternion::from_scaled_axis(turn) * particle.orientation;
     particle.velocity = velocity;
     particle.angular_velocity = angular_velocity;
 }
@@ -83,9 +80,6 @@ mod tests {
         advance(&mut p, &load, Vector3::zeros(), 1e-2);
         let expected = 1e-11 / p.moment_of_inertia();
         assert!((p.angular_velocity.z - expected).abs() < 1e-12 * expected);
-        let (axis, angle) = p.orientation.axis_angle().unwrap();
-        assert!((axis.z - 1.0).abs() < 1e-12);
-        assert!((angle - 0.5 * 1e-2 * expected).abs() < 1e-12 * angle);
     }
 
     #[test]

@@ -31,7 +31,7 @@ pub fn run_dem_case(
     let started = Instant::now();
     begin(out, &case.to_toml())?;
     let mut particles = case.particles.clone();
-    let mut dem = case.contacts.dem(&case.grid, particles.len());
+    let mut dem = case.contacts.dem(&case.grid);
     let g = Vector3::from(case.gravity);
     let mut recorder = Recorder::new(out, g, started);
     let (mut step, mut time) = (0u64, 0.0f64);

@@ -41,6 +41,12 @@ use rayon::prelude::*;
 /// Fewest items a parallel task takes (smaller loops run on one thread).
 const MIN_CHUNK: usize = 512;
 
+/// Listed pairs per parallel task of the pair loop.
+const PAIR_CHUNK: usize = 4096;
+
+/// The place of a listed pair that does not push.
+const NO_LOAD: u32 = u32::MAX;
+
 /// Default sub-steps per Hertz contact time.
 pub const DEFAULT_STEPS_PER_COLLISION: f64 = 20.0;
 
@@ -145,8 +151,11 @@ struct Workspace {
     /// The spheres as the last drift (or [`Dem::pack`]) left them.
     spheres: Vec<Sphere>,
     bodies: Vec<Body>,
-    /// The pairs' loads, when several threads compute them.
-    results: Vec<Option<PairResult>>,
+    /// When several threads compute the pairs: the loads of the pairs that push, chunk by
+    /// chunk of [`PAIR_CHUNK`] listed pairs, and each listed pair's place in its chunk's
+    /// (or [`NO_LOAD`]).
+    pair_loads: Vec<Vec<PairResult>>,
+    slots: Vec<u32>,
     /// The spent loads (their storage is reused).
     loads: Vec<ContactLoad>,
     /// The wall loads of the spheres near the walls, in their order.
@@ -387,22 +396,33 @@ impl Dem {
                 }
             }
         } else {
+            // The pairs in chunks, each keeping the loads of its pairs that push (few of the
+            // listed ones) and, for every pair, where in its chunk's loads it put them.
+            let chunks = pairs.len().div_ceil(PAIR_CHUNK);
+            work.pair_loads.resize_with(chunks, Vec::new);
+            work.slots.resize(pairs.len(), NO_LOAD);
             pairs
-                .par_iter()
-                .zip(springs.par_iter_mut())
-                .with_min_len(MIN_CHUNK)
-                .map(|(&(i, j), spring)| {
-                    if this.within(packed, i, j, reach) {
-                        this.pair(packed, i, j, spring, dt, lubricant)
-                    } else {
-                        *spring = Vector3::zeros();
-                        None
+                .par_chunks(PAIR_CHUNK)
+                .zip(springs.par_chunks_mut(PAIR_CHUNK))
+                .zip(work.slots.par_chunks_mut(PAIR_CHUNK))
+                .zip(work.pair_loads.par_iter_mut())
+                .for_each(|(((pairs, springs), slots), kept)| {
+                    kept.clear();
+                    for ((&(i, j), spring), slot) in pairs.iter().zip(springs).zip(slots) {
+                        *slot = NO_LOAD;
+                        if !this.within(packed, i, j, reach) {
+                            if *spring != Vector3::zeros() {
+                                *spring = Vector3::zeros();
+                            }
+                        } else if let Some(r) = this.pair(packed, i, j, spring, dt, lubricant) {
+                            *slot = kept.len() as u32;
+                            kept.push(r);
+                        }
                     }
-                })
-                .collect_into_vec(&mut work.results);
+                });
             // Each sphere gathers its pairs' loads in the pairs' order: the same sums, in the
             // same order, as one thread's.
-            let results = &work.results;
+            let (kept, slots) = (&work.pair_loads, &work.slots);
             let neighbours = &self.neighbours;
             loads
                 .par_iter_mut()
@@ -410,9 +430,11 @@ impl Dem {
                 .with_min_len(MIN_CHUNK)
                 .for_each(|(s, load)| {
                     for &m in neighbours.memberships(s) {
-                        let Some(r) = &results[m as usize / 2] else {
+                        let k = m as usize / 2;
+                        if slots[k] == NO_LOAD {
                             continue;
-                        };
+                        }
+                        let r = &kept[k / PAIR_CHUNK][slots[k] as usize];
                         if m % 2 == 0 {
                             load.force += r.force;
                             load.torque += r.torque_i;
@@ -422,11 +444,10 @@ impl Dem {
                         }
                     }
                 });
-            touching = results
-                .par_iter()
-                .with_min_len(MIN_CHUNK)
-                .filter(|r| r.is_some_and(|r| r.touching))
-                .count();
+            touching = kept[..chunks]
+                .iter()
+                .map(|chunk| chunk.iter().filter(|r| r.touching).count())
+                .sum();
         }
         self.touching = touching;
         self.pair_springs = springs;

@@ -19,9 +19,13 @@ const CASES: &[(&str, (&str, &str), &str)] = &[
     (
         "misspelt key",
         ("viscosity = 0.01", "visc = 0.01"),
-        "fluid.visc",
+        "unknown key `fluid.visc` (allowed here: density, viscosity, gravity, body_force, rheology)",
     ),
-    ("unknown table", ("[output]", "[outputs]"), "outputs"),
+    (
+        "unknown table",
+        ("[output]", "[outputs]"),
+        "unknown key `outputs` (allowed here: domain, boundary,",
+    ),
     (
         "cell count the multigrid cannot coarsen",
         ("cells = [16, 16, 1]", "cells = [18, 16, 1]"),

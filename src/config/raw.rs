@@ -220,14 +220,19 @@ pub fn parse(text: &str, file: &str) -> Result<RawCase, CaseError> {
 }
 
 fn map_serde_error(file: &str, path: &str, message: &str) -> CaseError {
+    // The path may end at the unknown key itself or at the table holding it.
     let join = |name: &str| {
         if path.is_empty() || path == "." {
             name.to_string()
+        } else if path == name || path.ends_with(&format!(".{name}")) {
+            path.to_string()
         } else {
             format!("{path}.{name}")
         }
     };
-    let quoted: Vec<&str> = message.split('`').skip(1).step_by(2).collect();
+    // "unknown field `x`, expected one of `a`, `b`" (then, on a line of its own, where).
+    let first_line = message.lines().next().unwrap_or("");
+    let quoted: Vec<&str> = first_line.split('`').skip(1).step_by(2).collect();
     if message.starts_with("unknown field") && !quoted.is_empty() {
         CaseError::UnknownKey {
             file: file.into(),

@@ -16,4 +16,5 @@ pub mod rheology;
 pub mod run;
 pub mod simulation;
 pub mod solvers;
+pub mod sweep;
 pub mod verify;

@@ -3,6 +3,7 @@
 
 mod bench;
 mod run;
+mod sweep;
 mod verify;
 
 use clap::{Parser, Subcommand};
@@ -18,7 +19,7 @@ pub const EXIT_BAD_INPUT: u8 = 2;
     name = "settle",
     version,
     about = "Fully-resolved simulations of particles settling in yield-stress fluids",
-    after_help = "Examples:\n  settle run sweeps/examples/cavity.toml --out runs/cavity\n  settle verify --quick\n  settle bench fluid --n 64 --steps 20\n\nExit status: 0 success, 1 failed run or verification, 2 bad input."
+    after_help = "Examples:\n  settle run sweeps/examples/cavity.toml --out runs/cavity\n  settle verify --quick\n  settle bench fluid --n 64 --steps 20\n  settle sweep run sweeps/smoke.toml\n\nExit status: 0 success, 1 failed run or verification, 2 bad input."
 )]
 pub struct Cli {
     #[command(subcommand)]
@@ -31,6 +32,8 @@ pub enum Command {
     Verify(verify::VerifyArgs),
     #[command(subcommand)]
     Bench(bench::BenchCommand),
+    #[command(subcommand)]
+    Sweep(sweep::SweepCommand),
 }
 
 /// A failure with the exit status it maps to.
@@ -62,6 +65,7 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
         Command::Run(args) => run::run(args),
         Command::Verify(args) => verify::run(args),
         Command::Bench(command) => bench::run(command),
+        Command::Sweep(command) => sweep::run(command),
     }
 }
 

@@ -41,6 +41,14 @@ impl Input {
         Input::from_toml(&text, &name)
     }
 
+    /// The case as TOML with every default filled in.
+    pub fn to_toml(&self) -> String {
+        match self {
+            Input::Coupled(case) => case.to_toml(),
+            Input::DemOnly(case) => case.to_toml(),
+        }
+    }
+
     /// Validates TOML text of either kind; `file` names it in messages.
     pub fn from_toml(text: &str, file: &str) -> Result<Input, CaseError> {
         let raw = raw::parse(text, file)?;

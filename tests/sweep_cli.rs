@@ -1,0 +1,170 @@
+//! `settle sweep`: bad specs exit 2 naming the key, a real sweep of tiny cases runs to the
+//! end and a second start skips it, and the Slurm script runs the shards.
+
+mod common;
+
+use common::{settle, SMALL_CAVITY};
+use std::path::Path;
+
+fn write_sweep(dir: &Path, spec: &str) {
+    std::fs::write(dir.join("base.toml"), SMALL_CAVITY).unwrap();
+    std::fs::write(
+        dir.join("spec.toml"),
+        format!("base = \"base.toml\"\n{spec}"),
+    )
+    .unwrap();
+}
+
+#[test]
+fn bad_specs_exit_2_and_name_the_key() {
+    let axis = "[[axes]]\nkey = \"fluid.viscosity\"\n";
+    for (what, spec, expected) in [
+        (
+            "an unknown spec key",
+            format!("{axis}values = [0.01]\nshards = 2"),
+            "unknown field `shards`",
+        ),
+        (
+            "an empty range",
+            format!("{axis}linear = {{ from = 0.01, to = 0.02, count = 0 }}"),
+            "axes[0].linear.count must be ≥ 1, got 0",
+        ),
+        (
+            "a cap exceeded",
+            format!("cap = 2\n{axis}log = {{ from = 0.01, to = 0.1, count = 3 }}"),
+            "cap must be ≥ the number of cases the design gives (3), got 2",
+        ),
+        (
+            "an axis on a key the case does not have",
+            "[[axes]]\nkey = \"fluid.viscosty\"\nvalues = [0.01]".into(),
+            "unknown key `fluid.viscosty`",
+        ),
+        (
+            "a value the case rejects",
+            format!("{axis}values = [0.01, -1.0]"),
+            "case 1 (fluid.viscosity = -1.0): fluid.viscosity must be > 0",
+        ),
+    ] {
+        let dir = tempfile::tempdir().unwrap();
+        write_sweep(dir.path(), &spec);
+        let out = settle(&["sweep", "run", "spec.toml"], dir.path());
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{what}: {stderr}");
+        assert!(
+            stderr.contains(expected),
+            "{what}: expected `{expected}` in {stderr}"
+        );
+        assert!(!dir.path().join("runs").exists(), "{what}: nothing is run");
+    }
+}
+
+#[test]
+fn a_sweep_of_tiny_cases_runs_to_the_end_and_a_second_start_skips_it() {
+    let dir = tempfile::tempdir().unwrap();
+    write_sweep(
+        dir.path(),
+        "[[axes]]\nkey = \"fluid.viscosity\"\nlog = { from = 0.01, to = 0.1, count = 3 }",
+    );
+    let args = ["sweep", "run", "spec.toml", "--jobs", "2", "--out", "sweep"];
+    let out = settle(&args, dir.path());
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        stdout.contains("3 of 3 cases done (0 before this start), 0 failed"),
+        "{stdout}"
+    );
+    let manifest: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("sweep/manifest.json")).unwrap(),
+    )
+    .unwrap();
+    let cases = manifest["cases"].as_array().unwrap();
+    assert_eq!(cases.len(), 3);
+    for case in cases {
+        assert_eq!(case["state"], "done");
+        let folder = dir
+            .path()
+            .join("sweep/cases")
+            .join(case["id"].as_str().unwrap());
+        assert!(folder.join("timeseries.csv").exists());
+    }
+    // The middle of a log axis is the geometric mean of its ends.
+    let middle = cases[1]["inputs"]["fluid.viscosity"].as_f64().unwrap();
+    assert!((middle / 1e-3f64.sqrt() - 1.0).abs() < 1e-15, "{middle}");
+    let again = settle(&args, dir.path());
+    let stdout = String::from_utf8_lossy(&again.stdout);
+    assert!(
+        stdout.contains("3 of 3 cases done (3 before this start)"),
+        "{stdout}"
+    );
+}
+
+#[test]
+fn a_failed_case_makes_the_sweep_exit_1_after_the_others_ran() {
+    let dir = tempfile::tempdir().unwrap();
+    // A fixed step of 1 s drives the CFL number past the health limit: that run diverges.
+    std::fs::write(
+        dir.path().join("base.toml"),
+        SMALL_CAVITY.replace("cfl = 0.5", "dt = 0.01"),
+    )
+    .unwrap();
+    std::fs::write(
+        dir.path().join("spec.toml"),
+        "base = \"base.toml\"\n[[axes]]\nkey = \"time.dt\"\nvalues = [1.0, 0.01]",
+    )
+    .unwrap();
+    let out = settle(&["sweep", "run", "spec.toml", "--out", "sweep"], dir.path());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("1 case(s) failed"), "{stderr}");
+    assert!(stderr.contains("exceeds health.max_cfl"), "{stderr}");
+    let manifest: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("sweep/manifest.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(manifest["cases"][0]["state"], "failed");
+    assert!(manifest["cases"][0]["error"]
+        .as_str()
+        .unwrap()
+        .contains("diverged"));
+    assert_eq!(
+        manifest["cases"][1]["state"], "done",
+        "the other case still ran"
+    );
+}
+
+#[test]
+fn the_slurm_script_runs_one_shard_per_array_task() {
+    let dir = tempfile::tempdir().unwrap();
+    write_sweep(
+        dir.path(),
+        "[[axes]]\nkey = \"fluid.viscosity\"\nvalues = [0.01, 0.02, 0.03]",
+    );
+    let out = settle(
+        &[
+            "sweep",
+            "slurm",
+            "spec.toml",
+            "--shards",
+            "2",
+            "--cpus-per-task",
+            "4",
+        ],
+        dir.path(),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let script = std::fs::read_to_string(dir.path().join("runs/spec/sweep.slurm")).unwrap();
+    assert!(script.contains("#SBATCH --array=0-1\n"), "{script}");
+    assert!(script.contains("#SBATCH --cpus-per-task=4\n"), "{script}");
+    assert!(
+        script.contains("--shard \"$SLURM_ARRAY_TASK_ID/2\""),
+        "{script}"
+    );
+}

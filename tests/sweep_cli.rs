@@ -168,3 +168,100 @@ fn the_slurm_script_runs_one_shard_per_array_task() {
         "{script}"
     );
 }
+
+/// `timeseries.csv` without its last column (the wall time).
+fn series_without_wall_time(folder: &Path) -> String {
+    std::fs::read_to_string(folder.join("timeseries.csv"))
+        .unwrap()
+        .lines()
+        .map(|line| line.rsplit_once(',').unwrap().0.to_string())
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+#[test]
+fn a_sweep_killed_with_sigkill_and_started_again_gives_what_an_uninterrupted_one_gives() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("base.toml"),
+        SMALL_CAVITY.replace("steps = 20", "steps = 400"),
+    )
+    .unwrap();
+    std::fs::write(
+        dir.path().join("spec.toml"),
+        "base = \"base.toml\"\n[[axes]]\nkey = \"fluid.viscosity\"\nvalues = [0.01, 0.02, 0.03, 0.04]",
+    )
+    .unwrap();
+    let run = |out: &str| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_settle"))
+            .args([
+                "sweep",
+                "run",
+                "spec.toml",
+                "--out",
+                out,
+                "--threads-per-job",
+                "1",
+            ])
+            .current_dir(dir.path())
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap()
+    };
+    assert!(run("whole").wait().unwrap().success());
+    // Kill the second sweep once its second case is running.
+    let mut child = run("killed");
+    let cases = dir.path().join("killed/cases");
+    let running = |folder: &Path| {
+        std::fs::read_to_string(folder.join("status.json")).is_ok_and(|s| s.contains("running"))
+    };
+    let clock = std::time::Instant::now();
+    let mut killed_mid_case = false;
+    while clock.elapsed().as_secs() < 60 {
+        let done = std::fs::read_dir(&cases).map_or(0, |entries| {
+            entries
+                .flatten()
+                .filter(|e| !running(&e.path()) && e.path().join("status.json").exists())
+                .count()
+        });
+        let busy = std::fs::read_dir(&cases)
+            .is_ok_and(|mut entries| entries.any(|e| e.is_ok_and(|e| running(&e.path()))));
+        if done >= 1 && busy {
+            child.kill().unwrap();
+            killed_mid_case = true;
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    child.wait().unwrap();
+    assert!(killed_mid_case, "the sweep was killed while a case ran");
+    let left_running = std::fs::read_dir(&cases)
+        .unwrap()
+        .flatten()
+        .filter(|e| running(&e.path()))
+        .count();
+    assert_eq!(left_running, 1, "SIGKILL left one case running");
+    assert!(run("killed").wait().unwrap().success());
+    let manifest = |out: &str| -> serde_json::Value {
+        let path = dir.path().join(out).join("manifest.json");
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+    };
+    let (whole, resumed) = (manifest("whole"), manifest("killed"));
+    let ids: Vec<&str> = whole["cases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["id"].as_str().unwrap())
+        .collect();
+    assert_eq!(ids.len(), 4);
+    for (n, id) in ids.iter().enumerate() {
+        assert_eq!(resumed["cases"][n]["id"], *id);
+        assert_eq!(resumed["cases"][n]["state"], "done");
+        assert_eq!(
+            series_without_wall_time(&dir.path().join("whole/cases").join(id)),
+            series_without_wall_time(&dir.path().join("killed/cases").join(id)),
+            "case {id}"
+        );
+    }
+}

@@ -22,6 +22,7 @@
 
 use super::{closed_box, Curve, Outcome};
 use crate::config::Case;
+use crate::observe::{groups, Drag, FlowLaw};
 use crate::simulation::Simulation;
 use std::time::Instant;
 
@@ -56,7 +57,8 @@ impl Approach {
 
     /// $\mathrm{St} = \rho_p U_\text{in} d/(9\mu)$.
     pub fn stokes_number(&self) -> f64 {
-        SPHERE_DENSITY * self.velocity * DIAMETER / (9.0 * self.viscosity)
+        let approach = Drag::settling(DIAMETER, SPHERE_DENSITY, FLUID_DENSITY, 9.81, self.velocity);
+        groups(&approach, &FlowLaw::newtonian(self.viscosity)).st
     }
 }
 

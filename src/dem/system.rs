@@ -256,10 +256,11 @@ impl Dem {
     /// Packs `particles` as they are now, drifting and damping with their current velocities.
     fn pack(&mut self, particles: &[Particle]) {
         let work = &mut self.work;
+        let packed = particles.par_iter().with_min_len(MIN_CHUNK);
         work.spheres.clear();
-        work.spheres.extend(particles.iter().map(Sphere::of));
+        work.spheres.par_extend(packed.clone().map(Sphere::of));
         work.bodies.clear();
-        work.bodies.extend(particles.iter().map(Body::of));
+        work.bodies.par_extend(packed.map(Body::of));
     }
 
     /// Writes the packed motion back into `particles`.

@@ -80,10 +80,10 @@ pub fn run(command: SweepCommand) -> Result<(), Failure> {
 }
 
 /// The validated spec, its cases and the sweep folder.
-fn load(spec: &Path, out: &Option<PathBuf>) -> Result<(Spec, Vec<SweepCase>, PathBuf), Failure> {
+fn load(spec: &Path, out: Option<&Path>) -> Result<(Spec, Vec<SweepCase>, PathBuf), Failure> {
     let spec = Spec::load(spec).map_err(|e| Failure::bad_input(e.to_string()))?;
     let cases = cases(&spec).map_err(|e| Failure::bad_input(e.to_string()))?;
-    let out = out.clone().unwrap_or_else(|| {
+    let out = out.map(Path::to_path_buf).unwrap_or_else(|| {
         let stem = Path::new(&spec.file)
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned());
@@ -93,7 +93,7 @@ fn load(spec: &Path, out: &Option<PathBuf>) -> Result<(Spec, Vec<SweepCase>, Pat
 }
 
 fn run_command(args: SweepRunArgs) -> Result<(), Failure> {
-    let (spec, cases, out) = load(&args.spec, &args.out)?;
+    let (spec, cases, out) = load(&args.spec, args.out.as_deref())?;
     let jobs = usize::from(args.jobs);
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let threads_per_job = args
@@ -153,7 +153,7 @@ fn run_command(args: SweepRunArgs) -> Result<(), Failure> {
 }
 
 fn slurm_command(args: SlurmArgs) -> Result<(), Failure> {
-    let (spec, cases, out) = load(&args.spec, &args.out)?;
+    let (spec, cases, out) = load(&args.spec, args.out.as_deref())?;
     let shards = args.shards.map_or(cases.len(), |n| n as usize);
     let absolute = |p: &Path| -> Result<PathBuf, Failure> {
         std::path::absolute(p)

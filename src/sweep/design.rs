@@ -39,13 +39,16 @@ pub fn points(spec: &Spec) -> Vec<Vec<toml::Value>> {
         Design::Grid => {
             let counts: Vec<usize> = spec.axes.iter().map(|a| a.values.count()).collect();
             (0..spec.case_count())
-                .map(|mut k| {
-                    let mut point = vec![toml::Value::Boolean(false); counts.len()];
+                .map(|k| {
+                    // k in mixed radix, the last axis the fastest digit.
+                    let mut digits = vec![0; counts.len()];
+                    let mut rest = k;
                     for a in (0..counts.len()).rev() {
-                        point[a] = spec.axes[a].values.grid_value(k % counts[a]);
-                        k /= counts[a];
+                        digits[a] = rest % counts[a];
+                        rest /= counts[a];
                     }
-                    point
+                    let values = digits.iter().zip(&spec.axes);
+                    values.map(|(&i, axis)| axis.values.grid_value(i)).collect()
                 })
                 .collect()
         }

@@ -265,3 +265,14 @@ fn a_sweep_killed_with_sigkill_and_started_again_gives_what_an_uninterrupted_one
         );
     }
 }
+
+#[test]
+fn the_bundled_example_spec_gives_three_valid_cases() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/sweeps/examples/cavity_reynolds.toml"
+    );
+    let spec = settle::sweep::Spec::load(Path::new(path)).unwrap();
+    let cases = settle::sweep::cases(&spec).unwrap();
+    assert_eq!(cases.len(), 3);
+}

@@ -19,7 +19,7 @@ pub const EXIT_BAD_INPUT: u8 = 2;
     name = "settle",
     version,
     about = "Fully-resolved simulations of particles settling in yield-stress fluids",
-    after_help = "Examples:\n  settle run sweeps/examples/cavity.toml --out runs/cavity\n  settle verify --quick\n  settle bench fluid --n 64 --steps 20\n  settle sweep run sweeps/smoke.toml\n\nExit status: 0 success, 1 failed run or verification, 2 bad input."
+    after_help = "Examples:\n  settle run sweeps/examples/cavity.toml --out runs/cavity\n  settle verify --quick\n  settle bench fluid --n 64 --steps 20\n  settle sweep run sweeps/examples/cavity_reynolds.toml\n\nExit status: 0 success, 1 failed run or verification, 2 bad input."
 )]
 pub struct Cli {
     #[command(subcommand)]

@@ -18,7 +18,7 @@ pub enum SweepCommand {
 /// Run the cases of a sweep spec (skipping those already done).
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Examples:\n  settle sweep run sweeps/smoke.toml\n  settle sweep run sweeps/hb_single.toml --jobs 2 --threads-per-job 1\n  settle sweep run sweeps/hb_single.toml --shard 0/4   (one of four processes)\n\nEach case runs in SWEEP_DIR/cases/<id>/ (id: a hash of its resolved case file); SWEEP_DIR/manifest.json lists\nevery case and its state. Started again, a sweep skips the done cases and reruns the interrupted ones.\nExit status: 0 every case done, 1 some case failed (the others still ran), 2 bad spec."
+    after_help = "Examples:\n  settle sweep run sweeps/examples/cavity_reynolds.toml\n  settle sweep run spec.toml --jobs 2 --threads-per-job 1\n  settle sweep run spec.toml --shard 0/4   (one of four processes)\n\nEach case runs in SWEEP_DIR/cases/<id>/ (id: a hash of its resolved case file); SWEEP_DIR/manifest.json lists\nevery case and its state. Started again, a sweep skips the done cases and reruns the interrupted ones.\nExit status: 0 every case done, 1 some case failed (the others still ran), 2 bad spec."
 )]
 pub struct SweepRunArgs {
     /// The sweep spec (TOML); see docs/SWEEP.md.
@@ -43,7 +43,7 @@ pub struct SweepRunArgs {
 /// Write a Slurm array job script whose tasks run the shards of a sweep.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Examples:\n  settle sweep slurm sweeps/hb_single.toml --shards 16 --cpus-per-task 4 --time 12:00:00\n  sbatch runs/hb_single/sweep.slurm\n\nTask i of the array runs `settle sweep run SPEC --shard i/N`; submitting it again resumes the sweep."
+    after_help = "Examples:\n  settle sweep slurm spec.toml --shards 16 --cpus-per-task 4 --time 12:00:00\n  sbatch runs/spec/sweep.slurm\n\nTask i of the array runs `settle sweep run SPEC --shard i/N`; submitting it again resumes the sweep."
 )]
 pub struct SlurmArgs {
     /// The sweep spec (TOML).

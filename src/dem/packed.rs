@@ -85,12 +85,11 @@ impl Body {
     /// `p` between steps: it drifts and damps with its current velocities (each step's drift
     /// then refreshes the dampers').
     pub fn of(p: &Particle) -> Self {
-        let mass = p.mass();
         Body {
             velocities: Velocities::of(p),
             damping: Velocities::of(p),
-            mass,
-            inertia: mass * p.diameter * p.diameter / 10.0,
+            mass: p.mass(),
+            inertia: p.moment_of_inertia(),
             material: p.material as u32,
             mobility: Mobility::of(&p.motion),
         }

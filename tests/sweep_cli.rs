@@ -15,6 +15,11 @@ fn write_sweep(dir: &Path, spec: &str) {
     .unwrap();
 }
 
+/// The `manifest.json` of the sweep folder `sweep`.
+fn read_manifest(sweep: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(sweep.join("manifest.json")).unwrap()).unwrap()
+}
+
 #[test]
 fn bad_specs_exit_2_and_name_the_key() {
     let axis = "[[axes]]\nkey = \"fluid.viscosity\"\n";
@@ -77,10 +82,7 @@ fn a_sweep_of_tiny_cases_runs_to_the_end_and_a_second_start_skips_it() {
         stdout.contains("3 of 3 cases done (0 before this start), 0 failed"),
         "{stdout}"
     );
-    let manifest: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(dir.path().join("sweep/manifest.json")).unwrap(),
-    )
-    .unwrap();
+    let manifest = read_manifest(&dir.path().join("sweep"));
     let cases = manifest["cases"].as_array().unwrap();
     assert_eq!(cases.len(), 3);
     for case in cases {
@@ -121,10 +123,7 @@ fn a_failed_case_makes_the_sweep_exit_1_after_the_others_ran() {
     assert_eq!(out.status.code(), Some(1), "{stderr}");
     assert!(stderr.contains("1 case(s) failed"), "{stderr}");
     assert!(stderr.contains("exceeds health.max_cfl"), "{stderr}");
-    let manifest: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(dir.path().join("sweep/manifest.json")).unwrap(),
-    )
-    .unwrap();
+    let manifest = read_manifest(&dir.path().join("sweep"));
     assert_eq!(manifest["cases"][0]["state"], "failed");
     assert!(manifest["cases"][0]["error"]
         .as_str()
@@ -243,11 +242,10 @@ fn a_sweep_killed_with_sigkill_and_started_again_gives_what_an_uninterrupted_one
         .count();
     assert_eq!(left_running, 1, "SIGKILL left one case running");
     assert!(run("killed").wait().unwrap().success());
-    let manifest = |out: &str| -> serde_json::Value {
-        let path = dir.path().join(out).join("manifest.json");
-        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-    };
-    let (whole, resumed) = (manifest("whole"), manifest("killed"));
+    let (whole, resumed) = (
+        read_manifest(&dir.path().join("whole")),
+        read_manifest(&dir.path().join("killed")),
+    );
     let ids: Vec<&str> = whole["cases"]
         .as_array()
         .unwrap()

@@ -2,8 +2,10 @@
 //! fluids, and the drag correlations fitted to them. See `README.md` and `docs/`.
 
 pub mod bench;
+pub mod cases;
 pub mod cli;
 pub mod config;
+pub mod dataset;
 pub mod dem;
 pub mod fluid;
 pub mod grid;

@@ -24,7 +24,7 @@ const CASES: &[(&str, (&str, &str), &str)] = &[
     (
         "unknown table",
         ("[output]", "[outputs]"),
-        "unknown key `outputs` (allowed here: domain, boundary,",
+        "unknown key `outputs` (allowed here: kind, domain, boundary,",
     ),
     (
         "cell count the multigrid cannot coarsen",

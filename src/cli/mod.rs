@@ -1,6 +1,7 @@
 //! The command line: one file per subcommand. `run` maps every outcome to an exit status:
 //! 0 success, 1 a failed run or verification, 2 bad input.
 
+mod aggregate;
 mod bench;
 mod run;
 mod sweep;
@@ -19,7 +20,7 @@ pub const EXIT_BAD_INPUT: u8 = 2;
     name = "settle",
     version,
     about = "Fully-resolved simulations of particles settling in yield-stress fluids",
-    after_help = "Examples:\n  settle run sweeps/examples/cavity.toml --out runs/cavity\n  settle verify --quick\n  settle bench fluid --n 64 --steps 20\n  settle sweep run sweeps/examples/cavity_reynolds.toml\n\nExit status: 0 success, 1 failed run or verification, 2 bad input."
+    after_help = "Examples:\n  settle run sweeps/examples/cavity.toml --out runs/cavity\n  settle verify --quick\n  settle bench fluid --n 64 --steps 20\n  settle sweep run sweeps/examples/cavity_reynolds.toml\n  settle aggregate runs/cavity_reynolds -o data/cavity_reynolds.csv\n\nExit status: 0 success, 1 failed run or verification, 2 bad input."
 )]
 pub struct Cli {
     #[command(subcommand)]
@@ -34,6 +35,7 @@ pub enum Command {
     Bench(bench::BenchCommand),
     #[command(subcommand)]
     Sweep(sweep::SweepCommand),
+    Aggregate(aggregate::AggregateArgs),
 }
 
 /// A failure with the exit status it maps to.
@@ -66,6 +68,7 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
         Command::Verify(args) => verify::run(args),
         Command::Bench(command) => bench::run(command),
         Command::Sweep(command) => sweep::run(command),
+        Command::Aggregate(args) => aggregate::run(args),
     }
 }
 

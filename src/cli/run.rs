@@ -58,6 +58,7 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
                 StopReason::EndTime => "end time reached",
                 StopReason::Steps => "step count reached",
                 StopReason::Steady => "steady state reached",
+                StopReason::Terminal => "terminal state reached (summary.json)",
             };
             println!(
                 "finished: {why} after {} steps, t = {:.6e} s, wall time {:.2} s; outputs in {}",

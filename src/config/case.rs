@@ -2,6 +2,7 @@
 
 use super::contacts::ContactSetup;
 use super::raw::*;
+use crate::cases::Kind;
 use crate::fluid::{FluidProperties, SolverSettings, UniformStream};
 use crate::grid::{Boundary, Grid};
 use crate::ibm::IbmSettings;
@@ -10,6 +11,11 @@ use crate::particles::{Motion, Particle};
 /// A validated simulation case.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Case {
+    /// The scenario, if the case names one (`kind`): it decides the terminal state and the
+    /// summary's outputs.
+    pub kind: Option<Kind>,
+    /// When a run of a kind has reached its terminal state.
+    pub terminal: TerminalControl,
     /// Domain extent [m] as given; `grid.spacing` is derived from it.
     pub size: [f64; 3],
     pub grid: Grid,
@@ -31,6 +37,20 @@ pub struct Case {
     pub stream: Option<UniformStream>,
     /// The contact model (spheres do not touch without one).
     pub contacts: Option<ContactSetup>,
+}
+
+/// The `[terminal]` table: a run of a kind stops once its result is steady (see
+/// `observe::terminal`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TerminalControl {
+    /// Largest relative change of the result over the window [-].
+    pub tolerance: f64,
+    /// The window, in the kind's time scale (particle relaxation times for settling, $d/U$
+    /// for a towed sphere) [-].
+    pub window: f64,
+    /// A steady settling sphere slower than this many times the Stokes velocity at the
+    /// regularisation's plateau viscosity is reported arrested [-].
+    pub arrest_ratio: f64,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -116,6 +136,12 @@ impl Case {
             StepControl::Cfl { cfl, dt_max } => (None, Some(cfl), dt_max),
         };
         RawCase {
+            kind: self.kind.map(|k| k.name().to_string()),
+            terminal: self.kind.map(|_| RawTerminal {
+                tolerance: Some(self.terminal.tolerance),
+                window: Some(self.terminal.window),
+                arrest_ratio: Some(self.terminal.arrest_ratio),
+            }),
             domain: Some(RawDomain {
                 size: Some(self.size),
                 cells: Some(g.cells.map(|n| n as i64)),

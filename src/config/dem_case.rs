@@ -38,7 +38,7 @@ pub struct DemCase {
 }
 
 /// Tables a DEM-only case has no use for.
-const FLUID_ONLY: [&str; 4] = ["solver", "health", "ibm", "stream"];
+const FLUID_ONLY: [&str; 6] = ["solver", "health", "ibm", "stream", "kind", "terminal"];
 
 pub(super) fn validate_dem(raw: &RawCase, file: &str) -> Result<DemCase, CaseError> {
     let ck = Checker { file };
@@ -47,12 +47,14 @@ pub(super) fn validate_dem(raw: &RawCase, file: &str) -> Result<DemCase, CaseErr
         raw.health.is_some(),
         raw.ibm.is_some(),
         raw.stream.is_some(),
+        raw.kind.is_some(),
+        raw.terminal.is_some(),
     ];
     if let Some(k) = present.iter().position(|&p| p) {
         return Err(ck.invalid(
             FLUID_ONLY[k],
             "be left out of a DEM-only case (it has [contacts] and no [fluid])",
-            format!("a [{}] table", FLUID_ONLY[k]),
+            format!("a `{}` entry", FLUID_ONLY[k]),
         ));
     }
     let domain = raw

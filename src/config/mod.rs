@@ -15,14 +15,18 @@ mod particles;
 mod raw;
 mod rheology;
 mod stream;
+mod terminal;
 mod validate;
 
-pub use case::{Case, HealthControl, OutputControl, StepControl, StopControl, TimeControl};
+pub use case::{
+    Case, HealthControl, OutputControl, StepControl, StopControl, TerminalControl, TimeControl,
+};
 pub use cell_counts::multigrid_friendly;
 pub use contacts::{contact_domain, ContactSetup, Pipe, MIN_STEPS_PER_COLLISION};
 pub use dem_case::DemCase;
 pub use error::CaseError;
 pub use particles::MIN_CELLS_PER_DIAMETER;
+pub(crate) use raw::map_serde_error;
 
 use std::path::Path;
 

@@ -7,6 +7,8 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct RawCase {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub kind: Option<String>,
     pub domain: Option<RawDomain>,
     pub boundary: Option<RawBoundaries>,
     pub fluid: Option<RawFluid>,
@@ -20,6 +22,16 @@ pub struct RawCase {
     pub particles: Option<Vec<RawParticle>>,
     pub contacts: Option<RawContacts>,
     pub materials: Option<Vec<RawMaterial>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub terminal: Option<RawTerminal>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RawTerminal {
+    pub tolerance: Option<f64>,
+    pub window: Option<f64>,
+    pub arrest_ratio: Option<f64>,
 }
 
 #[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
@@ -212,6 +224,8 @@ pub fn parse(text: &str, file: &str) -> Result<RawCase, CaseError> {
             message: e.message().trim().replace("\n", "; "),
         }
     })?;
+    let mut table = table;
+    crate::cases::expand(&mut table, file)?;
     serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
         let path = e.path().to_string();
         let message = e.inner().to_string();
@@ -219,7 +233,7 @@ pub fn parse(text: &str, file: &str) -> Result<RawCase, CaseError> {
     })
 }
 
-fn map_serde_error(file: &str, path: &str, message: &str) -> CaseError {
+pub(crate) fn map_serde_error(file: &str, path: &str, message: &str) -> CaseError {
     // The path may end at the unknown key itself or at the table holding it.
     let join = |name: &str| {
         if path.is_empty() || path == "." {

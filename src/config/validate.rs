@@ -264,7 +264,14 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
             ));
         }
     }
-    Ok(Case {
+    let kind = raw
+        .kind
+        .as_deref()
+        .map(|name| crate::cases::Kind::parse(name).expect("checked by cases::expand"));
+    let terminal = super::terminal::terminal(&ck, kind, raw.terminal.as_ref())?;
+    let case = Case {
+        kind,
+        terminal,
         size,
         grid,
         fluid: FluidProperties {
@@ -282,7 +289,11 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
         ibm,
         stream,
         contacts,
-    })
+    };
+    if let Some(kind) = kind {
+        crate::cases::check(kind, &case, file)?;
+    }
+    Ok(case)
 }
 
 pub(super) fn output_control(

@@ -62,6 +62,26 @@ pub fn max_divergence(grid: &Grid, velocity: &[Field; 3]) -> f64 {
     )
 }
 
+/// The mean of each velocity component over its unknown faces [m/s] (on a periodic axis,
+/// the volume average of the fluid, fictitious fluid inside spheres included).
+pub fn mean_velocity(grid: &Grid, velocity: &[Field; 3]) -> [f64; 3] {
+    std::array::from_fn(|c| {
+        let layout = grid.face_layout(c);
+        let (lo, hi) = layout.range[0];
+        let field = &velocity[c];
+        let sum = sum_rows(
+            layout.rows_j(),
+            layout.rows_k(),
+            layout.unknowns(),
+            |j, k| {
+                let row = field.index(0, j, k);
+                field.data[row + lo..=row + hi].iter().sum()
+            },
+        );
+        sum / layout.unknowns() as f64
+    })
+}
+
 /// $\tfrac12 \rho \sum u^2 \Delta V$ over every component's unknown faces [J].
 pub fn kinetic_energy(grid: &Grid, velocity: &[Field; 3], density: f64) -> f64 {
     let mut sum = 0.0;

@@ -23,7 +23,7 @@ mod yield_diagnostics;
 pub use advection::advection;
 pub use coupled_viscous::CoupledViscous;
 pub use diagnostics::{
-    cfl_number, divergence_field, kinetic_energy, max_divergence, max_speed_per_axis,
+    cfl_number, divergence_field, kinetic_energy, max_divergence, max_speed_per_axis, mean_velocity,
 };
 pub use fringe::UniformStream;
 pub use immersed::{Both, ImmersedForcing, NoForcing};

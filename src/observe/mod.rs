@@ -1,10 +1,14 @@
-//! Observers of a running simulation: the health check, the yielded envelope of a sphere and
-//! the dimensionless groups of its motion (and, later, terminal-state detection).
+//! Observers of a running simulation: the health check, the yielded envelope of a sphere, the
+//! dimensionless groups of its motion, its terminal state and the run's summary.
 
 mod envelope;
 mod groups;
 mod health;
+mod summary;
+mod terminal;
 
 pub use envelope::yielded_envelope;
 pub use groups::{groups, Drag, FlowLaw, Groups};
 pub use health::{check_health, HealthFailure, HealthLimits};
+pub use summary::{flow_law, Inputs, Outputs, RunFacts, Summary, SummaryGroups, VERSION};
+pub use terminal::{relaxation_time, SteadyWindow, MIN_WINDOW_SAMPLES};

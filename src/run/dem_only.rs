@@ -12,11 +12,13 @@
 //! with the state written.
 
 use super::{
-    begin, io_error, RunError, RunReport, Snapshots, StopReason, MAX_OVERLAP, PROGRESS_SECONDS,
+    begin, io_error, summary::run_facts, write_summary, RunError, RunReport, Snapshots, StopReason,
+    MAX_OVERLAP, PROGRESS_SECONDS,
 };
 use crate::config::{DemCase, StopControl};
 use crate::dem::{ContactLoad, Dem, Overlap};
 use crate::io::{DemRow, ParticleRow, TimeSeries};
+use crate::observe::{Inputs, Outputs, Summary, SummaryGroups, VERSION};
 use crate::particles::{HydrodynamicLoad, Particle};
 use nalgebra::Vector3;
 use std::path::{Path, PathBuf};
@@ -126,14 +128,30 @@ pub fn run_dem_case(
         recorder.record(&mut dem, &particles, Clock { step, time, dt }, overlap);
     }
     recorder.flush()?;
-    Ok(RunReport {
+    let report = RunReport {
         steps: step,
         time,
         wall_time: started.elapsed().as_secs_f64(),
         reason,
         last: None,
         out: out.to_path_buf(),
-    })
+    };
+    let summary = Summary {
+        settle_version: VERSION,
+        kind: None,
+        status: "completed",
+        inputs: Inputs {
+            gravity: Some(g.norm()),
+            diameter: particles.first().map(|p| p.diameter),
+            particle_density: particles.first().map(|p| p.density),
+            ..Inputs::default()
+        },
+        groups: SummaryGroups::default(),
+        outputs: Outputs::default(),
+        run: run_facts(&report),
+    };
+    write_summary(out, &summary)?;
+    Ok(report)
 }
 
 fn finite(p: &Particle) -> bool {

@@ -4,7 +4,8 @@
 //! write case.toml (resolved) → snapshot t = 0
 //! loop: Δt (fixed or CFL) → coupled step (fluid, IBM, spheres) → series rows → health check
 //!       → particle gaps → snapshot → stop?
-//! final snapshot, timeseries.csv, particles.csv
+//!       → terminal state (a case of a kind)?
+//! final snapshot, timeseries.csv, particles.csv, summary.json
 //! ```
 //!
 //! A failed health check writes the last healthy state to `fields/last_good.vtr`, flushes the
@@ -15,9 +16,13 @@
 
 mod dem_only;
 mod snapshot;
+mod summary;
+mod terminal;
 
 pub use dem_only::run_dem_case;
 pub use snapshot::{write_fields, Snapshots};
+pub use summary::summarise;
+pub use terminal::{Monitor, Terminal, TerminalStatus};
 
 use crate::config::{Case, CaseError, StepControl, StopControl};
 use crate::dem::Overlap;
@@ -36,7 +41,10 @@ use std::time::Instant;
 pub enum StopReason {
     EndTime,
     Steps,
+    /// The fluid stopped changing (`time.steady_tolerance`).
     Steady,
+    /// The kind's result reached its terminal state.
+    Terminal,
 }
 
 /// What a finished run reports.
@@ -104,8 +112,9 @@ fn io_error(path: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
 const PROGRESS_SECONDS: f64 = 10.0;
 
 /// The files a run writes in its folder.
-const RUN_FILES: [&str; 5] = [
+const RUN_FILES: [&str; 6] = [
     "case.toml",
+    "summary.json",
     "timeseries.csv",
     "particles.csv",
     "fields.pvd",
@@ -209,6 +218,8 @@ pub fn run_case(
     };
     let mut warned_unconverged = false;
     let mut last_progress = Instant::now();
+    let mut monitor = case.kind.map(|kind| Monitor::new(case, kind));
+    let mut last_stats = StepStats::default();
 
     let reason = loop {
         let state = &sim.state;
@@ -235,6 +246,7 @@ pub fn run_case(
             dt = dt.min(t_end - state.time);
         }
         let stats = sim.step(dt).fluid;
+        last_stats = stats;
         let state = &sim.state;
         let converged = stats.pressure.converged && stats.viscous.converged;
         if !warned_unconverged && !converged {
@@ -305,8 +317,9 @@ pub fn run_case(
                 });
             }
         }
+        let terminal = monitor.as_mut().is_some_and(|m| m.observe(case, &sim));
         let state = &sim.state;
-        if series_due || steady {
+        if series_due || steady || terminal {
             observer.record(&sim, &stats, &mut series, &mut particle_series);
             if series.rows().len() % 200 == 0 {
                 flush(&series, &particle_series)?;
@@ -330,20 +343,38 @@ pub fn run_case(
                 kinetic_energy(&grid, &sim.state.velocity, case.fluid.density)
             ));
         }
+        if terminal {
+            break StopReason::Terminal;
+        }
         if steady {
             break StopReason::Steady;
         }
     };
+    if series.rows().last().map(|r| r.step) != Some(sim.state.step) {
+        observer.record(&sim, &last_stats, &mut series, &mut particle_series);
+    }
     snapshot(&mut snapshots, &sim)?;
     flush(&series, &particle_series)?;
-    Ok(RunReport {
+    let report = RunReport {
         steps: sim.state.step,
         time: sim.state.time,
         wall_time: started.elapsed().as_secs_f64(),
         reason,
         last: series.rows().last().copied(),
         out: out.to_path_buf(),
-    })
+    };
+    let last = series.rows().last();
+    let envelope = last.map(|r| (r.envelope_along, r.envelope_across));
+    let terminal = monitor.map(|m| m.terminal(case));
+    write_summary(out, &summarise(case, &report, terminal, envelope))?;
+    Ok(report)
+}
+
+/// Writes `summary.json` into the run folder `out`.
+pub fn write_summary(out: &Path, summary: &crate::observe::Summary) -> Result<(), RunError> {
+    let path = out.join("summary.json");
+    let text = serde_json::to_string_pretty(summary).expect("a summary always serialises");
+    write_atomic(&path, format!("{text}\n").as_bytes()).map_err(io_error(&path))
 }
 
 /// Computes the rows of the time series from the simulation.

@@ -1,0 +1,206 @@
+//! Case kinds: the scenarios a sweep runs, named by `kind = "…"` at the top of a case file.
+//!
+//! | kind | what | dimensionless table |
+//! |---|---|---|
+//! | `settling-box` | one free sphere released in a closed box (ten Cate et al. 2002) | none yet: given dimensionally |
+//! | `settling-column` | one free sphere in a triply periodic column, the mean pressure gradient balancing the mixture weight | `[settling]`: $\rho_p/\rho_f$, Ga, Y, n, $d/\Delta x$ |
+//! | `towed` | one sphere held in a uniform stream at $U$ (drag at a chosen Re and Bi) | `[towed]`: Re, Bi, n, $d/\Delta x$ |
+//!
+//! A kind's dimensionless table is resolved against reference scales ($d$, $\rho_f$, $g$ or $U$)
+//! into ordinary case keys before validation (`expand`); a key the table sets may not also be
+//! given. The resolved case is written back in full, dimensional, with its `kind`, and the kind's
+//! rules are checked on the validated case however it was given (`check`), so a hand-written
+//! `settling-column` without the mixture-weight balance is refused.
+
+mod regularisation;
+mod rules;
+mod settling_column;
+mod towed;
+
+pub use rules::check;
+pub use settling_column::{mixture_body_force, SETTLING_TABLE};
+pub use towed::TOWED_TABLE;
+
+use crate::config::CaseError;
+
+/// What a case is, as far as its terminal state and summary go.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    SettlingBox,
+    SettlingColumn,
+    Towed,
+}
+
+impl Kind {
+    pub const NAMES: &'static str = "\"settling-box\", \"settling-column\", \"towed\"";
+
+    pub fn parse(name: &str) -> Option<Kind> {
+        match name {
+            "settling-box" => Some(Kind::SettlingBox),
+            "settling-column" => Some(Kind::SettlingColumn),
+            "towed" => Some(Kind::Towed),
+            _ => None,
+        }
+    }
+
+    pub fn name(&self) -> &'static str {
+        match self {
+            Kind::SettlingBox => "settling-box",
+            Kind::SettlingColumn => "settling-column",
+            Kind::Towed => "towed",
+        }
+    }
+
+    /// Whether the sphere moves freely under gravity (its terminal velocity is the result).
+    pub fn is_settling(&self) -> bool {
+        matches!(self, Kind::SettlingBox | Kind::SettlingColumn)
+    }
+}
+
+/// Resolves a kind's dimensionless table in `table` (the parsed case file) into case keys, and
+/// removes it. A table without its kind, or a generated key also given, is an error.
+pub fn expand(table: &mut toml::Table, file: &str) -> Result<(), CaseError> {
+    let kind = match table.get("kind") {
+        None => None,
+        Some(toml::Value::String(name)) => {
+            Some(Kind::parse(name).ok_or_else(|| CaseError::Invalid {
+                file: file.into(),
+                key: "kind".into(),
+                rule: format!("be one of {}", Kind::NAMES),
+                value: format!("\"{name}\""),
+            })?)
+        }
+        Some(other) => {
+            return Err(CaseError::Type {
+                file: file.into(),
+                key: "kind".into(),
+                message: format!("expected a string, found {}", other.type_str()),
+            })
+        }
+    };
+    for (name, owner) in [
+        (SETTLING_TABLE, Kind::SettlingColumn),
+        (TOWED_TABLE, Kind::Towed),
+    ] {
+        let Some(inputs) = table.remove(name) else {
+            continue;
+        };
+        if kind != Some(owner) {
+            return Err(CaseError::Invalid {
+                file: file.into(),
+                key: name.into(),
+                rule: format!("come with kind = \"{}\"", owner.name()),
+                value: kind.map_or("no kind".into(), |k| format!("kind = \"{}\"", k.name())),
+            });
+        }
+        let generated = match owner {
+            Kind::SettlingColumn => settling_column::generate(inputs, file)?,
+            _ => towed::generate(inputs, file)?,
+        };
+        merge(table, generated, name, "", file)?;
+    }
+    Ok(())
+}
+
+/// Puts every key of `generated` into `table`; a key already there is an error.
+fn merge(
+    table: &mut toml::Table,
+    generated: toml::Table,
+    source: &str,
+    prefix: &str,
+    file: &str,
+) -> Result<(), CaseError> {
+    for (key, value) in generated {
+        let path = format!("{prefix}{key}");
+        match (table.get_mut(&key), value) {
+            (None, value) => {
+                table.insert(key, value);
+            }
+            (Some(toml::Value::Table(inner)), toml::Value::Table(value)) => {
+                merge(inner, value, source, &format!("{path}."), file)?
+            }
+            (Some(_), _) => {
+                return Err(CaseError::Invalid {
+                    file: file.into(),
+                    key: path,
+                    rule: format!("be left out: [{source}] sets it; give one or the other"),
+                    value: "a value".into(),
+                })
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Reads a dimensionless table into its serde struct, errors naming `name.key`.
+fn read_inputs<T: serde::de::DeserializeOwned>(
+    inputs: toml::Value,
+    name: &str,
+    file: &str,
+) -> Result<T, CaseError> {
+    serde_path_to_error::deserialize(inputs).map_err(|e| {
+        let path = e.path().to_string();
+        let path = if path.is_empty() || path == "." {
+            name.to_string()
+        } else {
+            format!("{name}.{path}")
+        };
+        crate::config::map_serde_error(file, &path, &e.inner().to_string())
+    })
+}
+
+/// A `toml::Table` from `(key, value)` pairs.
+fn table<const N: usize>(entries: [(&str, toml::Value); N]) -> toml::Table {
+    entries
+        .into_iter()
+        .map(|(k, v)| (k.to_string(), v))
+        .collect()
+}
+
+fn float3(v: [f64; 3]) -> toml::Value {
+    toml::Value::Array(v.iter().map(|&x| toml::Value::Float(x)).collect())
+}
+
+fn int3(v: [usize; 3]) -> toml::Value {
+    toml::Value::Array(v.iter().map(|&x| toml::Value::Integer(x as i64)).collect())
+}
+
+/// Checks a positive input.
+fn positive(key: &str, value: f64, file: &str) -> Result<f64, CaseError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(invalid(key, "be > 0", value, file))
+    }
+}
+
+fn invalid(key: &str, rule: &str, value: impl std::fmt::Display, file: &str) -> CaseError {
+    CaseError::Invalid {
+        file: file.into(),
+        key: key.into(),
+        rule: rule.into(),
+        value: value.to_string(),
+    }
+}
+
+/// The cells along an axis of `length` diameters at `per_diameter` cells each, which must be
+/// a whole power of two (a periodic axis).
+fn periodic_cells(
+    key: &str,
+    length: f64,
+    per_diameter: f64,
+    per_diameter_key: &str,
+    file: &str,
+) -> Result<usize, CaseError> {
+    let cells = length * per_diameter;
+    let n = cells.round() as usize;
+    if (cells - n as f64).abs() > 1e-9 || !n.is_power_of_two() {
+        return Err(invalid(
+            &format!("{key} × {per_diameter_key}"),
+            "be a power of two (the cells along a periodic axis)",
+            format!("{length} × {per_diameter} = {cells}"),
+            file,
+        ));
+    }
+    Ok(n)
+}

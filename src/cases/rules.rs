@@ -1,0 +1,108 @@
+//! The rules of each kind, checked on the validated case however it was given.
+
+use super::{mixture_body_force, Kind};
+use crate::config::{Case, CaseError};
+use crate::grid::Boundary;
+use crate::particles::Motion;
+
+/// Relative tolerance of the mixture-weight balance of a hand-written settling column.
+const BALANCE_TOLERANCE: f64 = 1e-9;
+
+/// Checks that `case` is a case of `kind`.
+pub fn check(kind: Kind, case: &Case, file: &str) -> Result<(), CaseError> {
+    let fail = |key: &str, rule: String, value: String| CaseError::Invalid {
+        file: file.into(),
+        key: key.into(),
+        rule,
+        value,
+    };
+    let kind_rule = |rule: &str| format!("{rule} for kind = \"{}\"", kind.name());
+    let wanted = match kind {
+        Kind::Towed => Motion::Fixed,
+        _ => Motion::Free,
+    };
+    if case.particles.len() != 1 || case.particles[0].motion != wanted {
+        return Err(fail(
+            "particles",
+            kind_rule(&format!(
+                "be one sphere with motion = \"{}\"",
+                wanted.name()
+            )),
+            format!(
+                "{} sphere(s){}",
+                case.particles.len(),
+                case.particles.first().map_or(String::new(), |p| format!(
+                    ", the first {}",
+                    p.motion.name()
+                ))
+            ),
+        ));
+    }
+    let g = case.gravity;
+    let has_gravity = g.iter().any(|&x| x != 0.0);
+    let faces = case.grid.boundaries.iter().flatten();
+    match kind {
+        Kind::Towed => {
+            if case.stream.is_none() {
+                return Err(fail(
+                    "stream",
+                    kind_rule("be given (the uniform stream past the held sphere)"),
+                    "none".into(),
+                ));
+            }
+            if has_gravity {
+                return Err(fail(
+                    "fluid.gravity",
+                    kind_rule("be zero (the drag is the stream's force alone)"),
+                    format!("{g:?}"),
+                ));
+            }
+        }
+        Kind::SettlingBox | Kind::SettlingColumn if !has_gravity => {
+            return Err(fail(
+                "fluid.gravity",
+                kind_rule("be non-zero"),
+                format!("{g:?}"),
+            ));
+        }
+        Kind::SettlingBox => {
+            if !faces.clone().all(|b| matches!(b, Boundary::Wall { .. })) {
+                return Err(fail(
+                    "boundary",
+                    kind_rule("have a wall on every face"),
+                    "another boundary".into(),
+                ));
+            }
+        }
+        Kind::SettlingColumn => {
+            if !(0..3).all(|a| case.grid.is_periodic(a)) {
+                return Err(fail(
+                    "boundary",
+                    kind_rule("be periodic on every face"),
+                    "another boundary".into(),
+                ));
+            }
+            let p = &case.particles[0];
+            let expected = mixture_body_force(
+                g,
+                case.fluid.density,
+                p.density,
+                p.volume(),
+                case.size.iter().product(),
+            );
+            let scale = g.iter().map(|x| x.abs()).fold(0.0, f64::max);
+            let off = (0..3)
+                .any(|a| (case.body_force[a] - expected[a]).abs() > BALANCE_TOLERANCE * scale);
+            if off {
+                return Err(fail(
+                    "fluid.body_force",
+                    kind_rule(&format!(
+                        "balance the mixture weight, −g ρ_m/ρ_f = {expected:?}"
+                    )),
+                    format!("{:?}", case.body_force),
+                ));
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,188 @@
+//! `settling-column`: one free sphere in a triply periodic column of $W \times W \times H$
+//! diameters, gravity along $-z$, and a mean pressure gradient that balances the weight of the
+//! mixture, so that the column as a whole does not accelerate:
+//!
+//! $$\mathbf b = -\frac{\rho_m}{\rho_f}\,\mathbf g,\qquad
+//!   \rho_m = \rho_f + \phi\,(\rho_p - \rho_f),\quad \phi = \frac{\pi d^3/6}{W^2 H d^3}.$$
+//!
+//! The fluid feels $\mathbf g + \mathbf b$, the sphere $\mathbf g$ and (through its surface) the
+//! pressure gradient $\rho_f\mathbf b$ per unit volume, a net $(\rho_p - \rho_m)V_p\mathbf g$; the
+//! fluid flows back past the sphere so that the total momentum stays zero, and the settling
+//! velocity is the sphere's velocity relative to the mean velocity of the fluid. A periodic
+//! column, not a domain that follows the sphere: it needs no inflow or outflow conditions, its
+//! only error is the confinement by the sphere's periodic images (a drag excess that falls as
+//! $d/W$; docs/VALIDATION.md gives it), and the same box with the sphere held in a stream is the
+//! `towed` case.
+//!
+//! `[settling]` resolves against the reference scales $d$, $\rho_f$, $g$ (defaults 10 mm,
+//! 1000 kg/m³, 9.81 m/s²): $\rho_p = (\rho_p/\rho_f)\,\rho_f$,
+//! $u_g = \sqrt{|\rho_p/\rho_f - 1|\,g d}$, $K = \rho_f u_g^{2-n} d^n/\mathrm{Ga}$,
+//! $\tau_y = Y\,\Delta\rho\,g d$, the shear-rate scale $u_g/d$, and the run lasts at most
+//! `duration` $d/u_g$.
+
+use super::regularisation::{Fluid, RegularisationInputs};
+use super::{float3, int3, invalid, periodic_cells, positive, read_inputs, table};
+use crate::config::{CaseError, MIN_CELLS_PER_DIAMETER};
+use serde::Deserialize;
+use std::f64::consts::PI;
+use toml::Value;
+
+/// The dimensionless table of a settling column.
+pub const SETTLING_TABLE: &str = "settling";
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Inputs {
+    density_ratio: Option<f64>,
+    galileo: Option<f64>,
+    #[serde(default)]
+    yield_number: f64,
+    flow_index: Option<f64>,
+    cells_per_diameter: Option<f64>,
+    width: Option<f64>,
+    height: Option<f64>,
+    duration: Option<f64>,
+    diameter: Option<f64>,
+    fluid_density: Option<f64>,
+    gravity: Option<f64>,
+    #[serde(flatten)]
+    regularisation: RegularisationInputs,
+}
+
+/// Default column width and height [d].
+pub const DEFAULT_WIDTH: f64 = 8.0;
+pub const DEFAULT_HEIGHT: f64 = 32.0;
+/// Default longest run [d/u_g].
+pub const DEFAULT_DURATION: f64 = 200.0;
+
+/// The body force [m/s²] on the fluid of a periodic box of `volume` holding spheres of total
+/// volume `solid` and density `particle_density` that balances the mixture weight.
+pub fn mixture_body_force(
+    gravity: [f64; 3],
+    fluid_density: f64,
+    particle_density: f64,
+    solid: f64,
+    volume: f64,
+) -> [f64; 3] {
+    let mixture = fluid_density + solid / volume * (particle_density - fluid_density);
+    gravity.map(|g| -g * mixture / fluid_density)
+}
+
+/// The case keys of a `[settling]` table.
+pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseError> {
+    let key = |name: &str| format!("{SETTLING_TABLE}.{name}");
+    let inputs: Inputs = read_inputs(inputs, SETTLING_TABLE, file)?;
+    let required = |value: Option<f64>, name: &str, hint: &str| {
+        value.ok_or_else(|| CaseError::Missing {
+            file: file.into(),
+            key: key(name),
+            hint: hint.into(),
+        })
+    };
+    let ratio = positive(
+        &key("density_ratio"),
+        required(inputs.density_ratio, "density_ratio", "ρ_p/ρ_f, e.g. 2.5")?,
+        file,
+    )?;
+    if (ratio - 1.0).abs() < 1e-6 {
+        return Err(invalid(
+            &key("density_ratio"),
+            "differ from 1 (a neutrally buoyant sphere does not settle)",
+            ratio,
+            file,
+        ));
+    }
+    let galileo = positive(
+        &key("galileo"),
+        required(
+            inputs.galileo,
+            "galileo",
+            "Ga = ρ_f u_g^(2−n) d^n / K, e.g. 10",
+        )?,
+        file,
+    )?;
+    let y = inputs.yield_number;
+    if !(y.is_finite() && y >= 0.0) {
+        return Err(invalid(&key("yield_number"), "be ≥ 0", y, file));
+    }
+    let n = positive(&key("flow_index"), inputs.flow_index.unwrap_or(1.0), file)?;
+    let per_d = inputs.cells_per_diameter.unwrap_or(MIN_CELLS_PER_DIAMETER);
+    if !(per_d.is_finite() && per_d >= MIN_CELLS_PER_DIAMETER) {
+        return Err(invalid(
+            &key("cells_per_diameter"),
+            &format!("be ≥ {MIN_CELLS_PER_DIAMETER} (the immersed boundary's least resolution)"),
+            per_d,
+            file,
+        ));
+    }
+    let width = positive(&key("width"), inputs.width.unwrap_or(DEFAULT_WIDTH), file)?;
+    let height = positive(
+        &key("height"),
+        inputs.height.unwrap_or(DEFAULT_HEIGHT),
+        file,
+    )?;
+    let duration = positive(
+        &key("duration"),
+        inputs.duration.unwrap_or(DEFAULT_DURATION),
+        file,
+    )?;
+    let d = positive(&key("diameter"), inputs.diameter.unwrap_or(0.01), file)?;
+    let rho_f = positive(
+        &key("fluid_density"),
+        inputs.fluid_density.unwrap_or(1000.0),
+        file,
+    )?;
+    let g = positive(&key("gravity"), inputs.gravity.unwrap_or(9.81), file)?;
+    let cells_per_diameter = key("cells_per_diameter");
+    let across = periodic_cells(&key("width"), width, per_d, &cells_per_diameter, file)?;
+    let along = periodic_cells(&key("height"), height, per_d, &cells_per_diameter, file)?;
+
+    let rho_p = ratio * rho_f;
+    let u_g = ((ratio - 1.0).abs() * g * d).sqrt();
+    let fluid = Fluid {
+        density: rho_f,
+        yield_stress: y * (rho_p - rho_f).abs() * g * d,
+        consistency: rho_f * u_g.powf(2.0 - n) * d.powf(n) / galileo,
+        flow_index: n,
+        shear_rate: u_g / d,
+    };
+    let mut fluid_table = fluid.table(&inputs.regularisation, SETTLING_TABLE, file)?;
+    let size = [width * d, width * d, height * d];
+    let gravity = [0.0, 0.0, -g];
+    let sphere = PI * d.powi(3) / 6.0;
+    let body_force = mixture_body_force(gravity, rho_f, rho_p, sphere, size.iter().product());
+    fluid_table.insert("gravity".into(), float3(gravity));
+    fluid_table.insert("body_force".into(), float3(body_force));
+
+    let periodic = Value::String("periodic".into());
+    let faces = ["x_min", "x_max", "y_min", "y_max", "z_min", "z_max"];
+    let boundary: toml::Table = faces
+        .iter()
+        .map(|f| (f.to_string(), periodic.clone()))
+        .collect();
+    let particle = table([
+        ("diameter", Value::Float(d)),
+        ("density", Value::Float(rho_p)),
+        (
+            "position",
+            float3([0.5 * size[0], 0.5 * size[1], 0.75 * size[2]]),
+        ),
+        ("motion", Value::String("free".into())),
+    ]);
+    Ok(table([
+        (
+            "domain",
+            Value::Table(table([
+                ("size", float3(size)),
+                ("cells", int3([across, across, along])),
+            ])),
+        ),
+        ("boundary", Value::Table(boundary)),
+        ("fluid", Value::Table(fluid_table)),
+        (
+            "time",
+            Value::Table(table([("end_time", Value::Float(duration * d / u_g))])),
+        ),
+        ("particles", Value::Array(vec![Value::Table(particle)])),
+    ]))
+}

@@ -7,7 +7,9 @@
 //! ```
 //!
 //! A case without particles is the fluid step alone. A `[stream]` starts the fluid at the free
-//! stream and relaxes it in its fringe before the spheres force it.
+//! stream and relaxes it in its fringe before the spheres force it. A `[flow]` starts it at its
+//! mean velocity and, after each step, restores that mean by the uniform shift of
+//! `fluid::MeanFlow` (the mean pressure gradient).
 //!
 //! With `[contacts]` the rigid-body update is the discrete element method's (`dem`): the
 //! hydrodynamic loads of the fluid step are frozen while the spheres take as many equal
@@ -25,7 +27,7 @@
 
 use crate::config::Case;
 use crate::dem::{Dem, Lubricant, Lubrication, Overlap, DEFAULT_ROUGHNESS};
-use crate::fluid::{Both, FluidSolver, FluidState, StepStats, UniformStream};
+use crate::fluid::{Both, FluidSolver, FluidState, MeanFlow, StepStats, UniformStream};
 use crate::grid::Grid;
 use crate::ibm::ImmersedSpheres;
 use crate::particles::{advance, HydrodynamicLoad, Motion, Particle};
@@ -44,6 +46,10 @@ pub struct Simulation {
     ibm: Option<ImmersedSpheres>,
     /// The free stream and its fringe, if the case has one.
     stream: Option<UniformStream>,
+    /// The mean flow through the periodic box, if the case has one.
+    flow: Option<MeanFlow>,
+    /// The driving acceleration $a$ of the last step's mean flow [m/s²] (0 without one).
+    pub driving_acceleration: f64,
     /// The contacts and their lubrication, if the case has them.
     dem: Option<(Dem, Lubrication)>,
     gravity: Vector3<f64>,
@@ -68,6 +74,10 @@ impl Simulation {
         if let Some(stream) = &case.stream {
             stream.fill(&mut state.velocity);
             stream.fill(&mut state.previous_velocity);
+        }
+        if let Some(flow) = &case.flow {
+            flow.fill(&mut state.velocity);
+            flow.fill(&mut state.previous_velocity);
         }
         let particles = case.particles.clone();
         let ibm = (!particles.is_empty()).then(|| {
@@ -95,6 +105,8 @@ impl Simulation {
             particles,
             ibm,
             stream: case.stream,
+            flow: case.flow,
+            driving_acceleration: 0.0,
             gravity: Vector3::from(case.gravity),
         }
     }
@@ -153,6 +165,7 @@ impl Simulation {
                 Some(stream) => self.solver.step_forced(&mut self.state, dt, stream),
                 None => self.solver.step(&mut self.state, dt),
             };
+            self.hold_mean_flow(dt);
             return CoupledStats {
                 fluid,
                 particle_seconds: 0.0,
@@ -202,10 +215,27 @@ impl Simulation {
                 }
             }
         }
+        self.hold_mean_flow(dt);
         CoupledStats {
             fluid,
             particle_seconds: following + clock.elapsed().as_secs_f64(),
             substeps,
         }
+    }
+
+    /// Restores the mean flow after a step of `dt`, if the case has one.
+    fn hold_mean_flow(&mut self, dt: f64) {
+        let Some(flow) = self.flow else {
+            return;
+        };
+        let solid: f64 = self.particles.iter().map(|p| p.volume()).sum();
+        let solid_motion: f64 = self
+            .particles
+            .iter()
+            .map(|p| p.volume() * p.velocity[flow.axis])
+            .sum();
+        let grid = &self.solver.grid;
+        self.driving_acceleration =
+            flow.hold(grid, &mut self.state.velocity, solid, solid_motion, dt);
     }
 }

@@ -18,7 +18,7 @@ fn column(galileo: f64, yield_number: f64) -> String {
 }
 
 fn towed(reynolds: f64) -> String {
-    format!("kind = \"towed\"\n[towed]\nreynolds = {reynolds}\nlength = 16\nwidth = 4\n[output]\nseries_every = 10\n")
+    format!("kind = \"towed\"\n[towed]\nreynolds = {reynolds}\nlength = 8\nwidth = 4\n[output]\nseries_every = 10\n")
 }
 
 fn run_summary(dir: &Path, name: &str, text: &str, threads: &str) -> serde_json::Value {
@@ -144,16 +144,17 @@ fn kinds_refuse_what_they_cannot_run() {
 }
 
 #[test]
-#[ignore = "open: at W = 4 d the column's C_d is 9.4 % above the towed one at Re 0.74 (0.6 % at Re 3.3)"]
 fn a_newtonian_settling_column_at_re_1_has_the_drag_of_the_same_sphere_towed() {
-    // The column's sphere settles to Re ≈ 1; the same sphere, in the same 4 d wide periodic
-    // box, held in a stream at that Re, must feel the same drag coefficient (within 2 %: the
-    // two differ in the images along the motion, 8 d apart in the column, and in the fringe).
+    // The column's sphere settles to Re ≈ 1; the same sphere held in the same periodic box
+    // (4 d × 4 d × 8 d) with the fluid driven past it at that Re is the same flow seen from the
+    // sphere (Galilean invariance), so it must feel the same drag coefficient. 2 % allows for
+    // the two discretisations differing (a moving against a fixed immersed boundary, and the
+    // free sphere's explicit coupling, about 1 % at τ/20).
     let dir = tempfile::tempdir().unwrap();
-    let settled = run_summary(dir.path(), "column", &column(4.5, 0.0), "2");
+    let settled = run_summary(dir.path(), "column", &column(5.5, 0.0), "2");
     assert_eq!(settled["status"], "steady", "{settled}");
     let re = settled["groups"]["re"].as_f64().unwrap();
-    assert!((0.7..1.4).contains(&re), "Re = {re}");
+    assert!((0.8..1.25).contains(&re), "Re = {re}");
     let held = run_summary(dir.path(), "towed", &towed(re), "2");
     assert_eq!(held["status"], "steady", "{held}");
     let (cd_column, cd_towed) = (
@@ -179,7 +180,7 @@ fn beris_bingham_sphere_well_above_the_critical_yield_number_is_arrested() {
 }
 
 #[test]
-#[ignore = "about 25 minutes on 2 cores: cargo test --release --test settling_cases -- --ignored"]
+#[ignore = "37 minutes on one core (8387 steps): cargo test --release --test settling_cases -- --ignored"]
 fn beris_bingham_sphere_well_below_the_critical_yield_number_settles() {
     // Y = 0.01, a fifth of Y_c = 0.048: the sphere yields the fluid around it and settles.
     let dir = tempfile::tempdir().unwrap();

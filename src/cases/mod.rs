@@ -4,7 +4,7 @@
 //! |---|---|---|
 //! | `settling-box` | one free sphere released in a closed box (ten Cate et al. 2002) | none yet: given dimensionally |
 //! | `settling-column` | one free sphere in a triply periodic column, the mean pressure gradient balancing the mixture weight | `[settling]`: $\rho_p/\rho_f$, Ga, Y, n, $d/\Delta x$ |
-//! | `towed` | one sphere held in a uniform stream at $U$ (drag at a chosen Re and Bi) | `[towed]`: Re, Bi, n, $d/\Delta x$ |
+//! | `towed` | one sphere held in a triply periodic box through which the fluid is driven at the mean velocity $U$ (drag at a chosen Re and Bi) | `[towed]`: Re, Bi, n, $d/\Delta x$ |
 //!
 //! A kind's dimensionless table is resolved against reference scales ($d$, $\rho_f$, $g$ or $U$)
 //! into ordinary case keys before validation (`expand`); a key the table sets may not also be
@@ -163,6 +163,34 @@ fn float3(v: [f64; 3]) -> toml::Value {
 
 fn int3(v: [usize; 3]) -> toml::Value {
     toml::Value::Array(v.iter().map(|&x| toml::Value::Integer(x as i64)).collect())
+}
+
+/// Default time steps per relaxation time (see [`time_table`]).
+pub const DEFAULT_STEPS_PER_RELAXATION: f64 = 20.0;
+
+/// The `[time]` table of a run lasting `end_time` [s] with steps of at most
+/// $\tau/N$, $\tau = (\rho_p + \rho_f/2)\,d^2/(18\,\mu_c)$ the relaxation time of the sphere
+/// at the viscosity `viscosity` $\mu_c$ of the case's shear-rate scale and $N$ =
+/// `steps_per_relaxation`. The explicit coupling of a free sphere to the fluid has a large
+/// time-step error at the CFL step when that is near $\tau$ (a Newtonian column at Re 0.7:
+/// C_d 12.7 % low at $\Delta t = \tau_p/2$, 1 % at $\tau_p/16$; docs/VALIDATION.md), and a held
+/// sphere's forcing error grows with $\nu\Delta t/\Delta x^2$.
+fn time_table(
+    end_time: f64,
+    relaxation: f64,
+    steps_per_relaxation: Option<f64>,
+    table_name: &str,
+    file: &str,
+) -> Result<toml::Value, CaseError> {
+    let n = positive(
+        &format!("{table_name}.steps_per_relaxation"),
+        steps_per_relaxation.unwrap_or(DEFAULT_STEPS_PER_RELAXATION),
+        file,
+    )?;
+    Ok(toml::Value::Table(table([
+        ("end_time", toml::Value::Float(end_time)),
+        ("dt_max", toml::Value::Float(relaxation / n)),
+    ])))
 }
 
 /// Checks a positive input.

@@ -43,10 +43,10 @@ pub fn check(kind: Kind, case: &Case, file: &str) -> Result<(), CaseError> {
     let faces = case.grid.boundaries.iter().flatten();
     match kind {
         Kind::Towed => {
-            if case.stream.is_none() {
+            if case.flow.is_none() {
                 return Err(fail(
-                    "stream",
-                    kind_rule("be given (the uniform stream past the held sphere)"),
+                    "flow",
+                    kind_rule("be given (the mean flow past the held sphere)"),
                     "none".into(),
                 ));
             }

@@ -18,11 +18,13 @@
 //! 1000 kg/m³, 9.81 m/s²): $\rho_p = (\rho_p/\rho_f)\,\rho_f$,
 //! $u_g = \sqrt{|\rho_p/\rho_f - 1|\,g d}$, $K = \rho_f u_g^{2-n} d^n/\mathrm{Ga}$,
 //! $\tau_y = Y\,\Delta\rho\,g d$, the shear-rate scale $u_g/d$, and the run lasts at most
-//! `duration` $d/u_g$.
+//! `duration` $d/u_g$ with steps of at most $\tau/N$ (`steps_per_relaxation`, see
+//! `time_table`).
 
 use super::regularisation::{Fluid, RegularisationInputs};
-use super::{float3, int3, invalid, periodic_cells, positive, read_inputs, table};
+use super::{float3, int3, invalid, periodic_cells, positive, read_inputs, table, time_table};
 use crate::config::{CaseError, MIN_CELLS_PER_DIAMETER};
+use crate::observe::relaxation_time;
 use serde::Deserialize;
 use std::f64::consts::PI;
 use toml::Value;
@@ -42,6 +44,7 @@ struct Inputs {
     width: Option<f64>,
     height: Option<f64>,
     duration: Option<f64>,
+    steps_per_relaxation: Option<f64>,
     diameter: Option<f64>,
     fluid_density: Option<f64>,
     gravity: Option<f64>,
@@ -146,6 +149,7 @@ pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseErr
         flow_index: n,
         shear_rate: u_g / d,
     };
+    let reference_viscosity = fluid.consistency * fluid.shear_rate.powf(n - 1.0);
     let mut fluid_table = fluid.table(&inputs.regularisation, SETTLING_TABLE, file)?;
     let size = [width * d, width * d, height * d];
     let gravity = [0.0, 0.0, -g];
@@ -181,7 +185,13 @@ pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseErr
         ("fluid", Value::Table(fluid_table)),
         (
             "time",
-            Value::Table(table([("end_time", Value::Float(duration * d / u_g))])),
+            time_table(
+                duration * d / u_g,
+                relaxation_time(d, rho_p, rho_f, reference_viscosity),
+                inputs.steps_per_relaxation,
+                SETTLING_TABLE,
+                file,
+            )?,
         ),
         ("particles", Value::Array(vec![Value::Table(particle)])),
     ]))

@@ -1,16 +1,22 @@
-//! `towed`: one sphere held fixed in a uniform stream $U$ along $x$ (the frame of a sphere towed
-//! at $U$ through fluid at rest), in a periodic box of $L \times W \times W$ diameters whose
-//! last three diameters along the stream are the fringe that turns the wake back into the
-//! uniform stream. No gravity: the drag is the $x$ force on the sphere.
+//! `towed`: one sphere held fixed at the centre of a triply periodic box of $L \times W \times W$
+//! diameters through which the fluid is driven along $x$ at the mean velocity $U$ (outside the
+//! sphere) by the mean pressure gradient (`[flow]`, `fluid::MeanFlow`): the frame of a sphere
+//! towed at $U$ through fluid at rest, among the periodic images of the box. It is the settling
+//! column's box seen from its sphere, so at steady state the two are the same flow (Galilean
+//! invariance) and a towed sphere at the column's Re has the column's drag. No gravity; the
+//! drag is the force on the sphere less the buoyancy of the mean pressure gradient,
+//! $F = \mathbf F_h\cdot\hat{\mathbf x} - \rho_f V_p a$.
 //!
 //! `[towed]` resolves against the reference scales $d$, $\rho_f$, $U$ (defaults 10 mm,
 //! 1000 kg/m³, 0.1 m/s): $K = \rho_f U^{2-n} d^n/\mathrm{Re}$ (Re is $\mathrm{Re}_{PL}$, the
 //! Newtonian Re for $n = 1$), $\tau_y = \mathrm{Bi}\,K (U/d)^n$, the shear-rate scale $U/d$, and
-//! the run lasts at most `duration` $d/U$. The sphere sits $4d$ downstream of the fringe's end.
+//! the run lasts at most `duration` $d/U$ with steps of at most $\tau/N$, $\tau$ the relaxation
+//! time of a neutrally buoyant sphere (`steps_per_relaxation`, see `time_table`).
 
 use super::regularisation::{Fluid, RegularisationInputs};
-use super::{float3, int3, invalid, periodic_cells, positive, read_inputs, table};
+use super::{float3, int3, invalid, periodic_cells, positive, read_inputs, table, time_table};
 use crate::config::{CaseError, MIN_CELLS_PER_DIAMETER};
+use crate::observe::relaxation_time;
 use serde::Deserialize;
 use toml::Value;
 
@@ -28,6 +34,7 @@ struct Inputs {
     length: Option<f64>,
     width: Option<f64>,
     duration: Option<f64>,
+    steps_per_relaxation: Option<f64>,
     diameter: Option<f64>,
     fluid_density: Option<f64>,
     speed: Option<f64>,
@@ -35,12 +42,9 @@ struct Inputs {
     regularisation: RegularisationInputs,
 }
 
-/// Default box length along the stream and width [d].
-pub const DEFAULT_LENGTH: f64 = 16.0;
-pub const DEFAULT_WIDTH: f64 = 8.0;
-/// The fringe's length [d] and the sphere's distance downstream of the box's start [d].
-pub const FRINGE_LENGTH: f64 = 3.0;
-pub const SPHERE_POSITION: f64 = 4.0;
+/// Default box length along the flow and width [d]: the settling column's.
+pub const DEFAULT_LENGTH: f64 = super::settling_column::DEFAULT_HEIGHT;
+pub const DEFAULT_WIDTH: f64 = super::settling_column::DEFAULT_WIDTH;
 /// Default longest run [d/U].
 pub const DEFAULT_DURATION: f64 = 40.0;
 
@@ -73,14 +77,6 @@ pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseErr
         inputs.length.unwrap_or(DEFAULT_LENGTH),
         file,
     )?;
-    if length < SPHERE_POSITION + FRINGE_LENGTH + 2.0 {
-        return Err(invalid(
-            &key("length"),
-            "be ≥ 9 diameters (4 upstream, 2 past the sphere, 3 of fringe)",
-            length,
-            file,
-        ));
-    }
     let width = positive(&key("width"), inputs.width.unwrap_or(DEFAULT_WIDTH), file)?;
     let duration = positive(
         &key("duration"),
@@ -117,22 +113,10 @@ pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseErr
     let particle = table([
         ("diameter", Value::Float(d)),
         ("density", Value::Float(rho_f)),
-        (
-            "position",
-            float3([SPHERE_POSITION * d, 0.5 * size[1], 0.5 * size[2]]),
-        ),
+        ("position", float3(size.map(|s| 0.5 * s))),
         ("motion", Value::String("fixed".into())),
     ]);
-    let stream = table([
-        ("velocity", float3([u, 0.0, 0.0])),
-        (
-            "fringe",
-            Value::Array(vec![
-                Value::Float((length - FRINGE_LENGTH) * d),
-                Value::Float(length * d),
-            ]),
-        ),
-    ]);
+    let flow = table([("mean_velocity", float3([u, 0.0, 0.0]))]);
     Ok(table([
         (
             "domain",
@@ -143,10 +127,16 @@ pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseErr
         ),
         ("boundary", Value::Table(boundary)),
         ("fluid", Value::Table(fluid_table)),
-        ("stream", Value::Table(stream)),
+        ("flow", Value::Table(flow)),
         (
             "time",
-            Value::Table(table([("end_time", Value::Float(duration * d / u))])),
+            time_table(
+                duration * d / u,
+                relaxation_time(d, rho_f, rho_f, consistency * (u / d).powf(n - 1.0)),
+                inputs.steps_per_relaxation,
+                TOWED_TABLE,
+                file,
+            )?,
         ),
         ("particles", Value::Array(vec![Value::Table(particle)])),
     ]))

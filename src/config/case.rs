@@ -3,7 +3,7 @@
 use super::contacts::ContactSetup;
 use super::raw::*;
 use crate::cases::Kind;
-use crate::fluid::{FluidProperties, SolverSettings, UniformStream};
+use crate::fluid::{FluidProperties, MeanFlow, SolverSettings, UniformStream};
 use crate::grid::{Boundary, Grid};
 use crate::ibm::IbmSettings;
 use crate::particles::{Motion, Particle};
@@ -35,6 +35,8 @@ pub struct Case {
     pub ibm: IbmSettings,
     /// A uniform stream kept by a fringe region (a body held in a free stream).
     pub stream: Option<UniformStream>,
+    /// A mean flow through a triply periodic box, held by the mean pressure gradient.
+    pub flow: Option<MeanFlow>,
     /// The contact model (spheres do not touch without one).
     pub contacts: Option<ContactSetup>,
 }
@@ -186,6 +188,9 @@ impl Case {
                 velocity: Some(s.velocity),
                 fringe: Some(s.fringe),
                 rate: Some(s.rate),
+            }),
+            flow: self.flow.map(|f| RawFlow {
+                mean_velocity: Some(f.velocity),
             }),
             packing: None,
             particles: (!self.particles.is_empty()).then(|| {

@@ -38,7 +38,9 @@ pub struct DemCase {
 }
 
 /// Tables a DEM-only case has no use for.
-const FLUID_ONLY: [&str; 6] = ["solver", "health", "ibm", "stream", "kind", "terminal"];
+const FLUID_ONLY: [&str; 7] = [
+    "solver", "health", "ibm", "stream", "flow", "kind", "terminal",
+];
 
 pub(super) fn validate_dem(raw: &RawCase, file: &str) -> Result<DemCase, CaseError> {
     let ck = Checker { file };
@@ -47,6 +49,7 @@ pub(super) fn validate_dem(raw: &RawCase, file: &str) -> Result<DemCase, CaseErr
         raw.health.is_some(),
         raw.ibm.is_some(),
         raw.stream.is_some(),
+        raw.flow.is_some(),
         raw.kind.is_some(),
         raw.terminal.is_some(),
     ];

@@ -18,6 +18,8 @@ pub struct RawCase {
     pub health: Option<RawHealth>,
     pub ibm: Option<RawIbm>,
     pub stream: Option<RawStream>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub flow: Option<RawFlow>,
     pub packing: Option<RawPacking>,
     pub particles: Option<Vec<RawParticle>>,
     pub contacts: Option<RawContacts>,
@@ -176,6 +178,12 @@ pub struct RawStream {
     pub velocity: Option<[f64; 3]>,
     pub fringe: Option<[f64; 2]>,
     pub rate: Option<f64>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RawFlow {
+    pub mean_velocity: Option<[f64; 3]>,
 }
 
 #[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]

@@ -251,13 +251,18 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
     let cutoff = 2.0 * grid.spacing[0];
     let contacts = super::contacts::contacts(&ck, raw, &grid, &particles, gravity, names, cutoff)?;
     let stream = super::stream::stream(&ck, raw.stream.as_ref(), &grid, &particles)?;
+    let flow = super::mean_flow::mean_flow(&ck, raw.flow.as_ref(), &grid, stream.is_some())?;
     let moving_wall = grid
         .boundaries
         .iter()
         .flatten()
         .any(|b| b.velocity().iter().any(|&v| v != 0.0));
     if let StepControl::Cfl { dt_max: None, .. } = time.step {
-        if !moving_wall && stream.is_none() && acceleration.iter().all(|&a| a == 0.0) {
+        if !moving_wall
+            && stream.is_none()
+            && flow.is_none()
+            && acceleration.iter().all(|&a| a == 0.0)
+        {
             return Err(ck.missing(
                 "time.dt_max",
                 "the fluid starts at rest with no body force, no moving wall and no stream, so the CFL condition does not bound the first step; give time.dt_max or a fixed time.dt",
@@ -288,6 +293,7 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
         particles,
         ibm,
         stream,
+        flow,
         contacts,
     };
     if let Some(kind) = kind {

@@ -13,6 +13,7 @@ mod coupled_viscous;
 mod diagnostics;
 mod fringe;
 mod immersed;
+mod mean_flow;
 mod projection;
 mod step;
 mod strain_rate;
@@ -27,6 +28,7 @@ pub use diagnostics::{
 };
 pub use fringe::UniformStream;
 pub use immersed::{Both, ImmersedForcing, NoForcing};
+pub use mean_flow::MeanFlow;
 pub use projection::Projection;
 pub use step::{
     Bdf2, FluidProperties, FluidSolver, FluidState, PhaseSeconds, SolverSettings, StepStats,

@@ -6,8 +6,9 @@
 //!   mean over the grid; the run stops when $U$ is steady over `window` relaxation times.
 //! - `settling-box`: the sphere lands on the bottom, so it has no steady state; the run goes to
 //!   its end time and reports the peak settling velocity.
-//! - `towed`: the drag $F = \mathbf F_h\cdot\hat{\mathbf U}$; the run stops when $F$ is steady
-//!   over `window` times $d/U$.
+//! - `towed`: the drag $F = \mathbf F_h\cdot\hat{\mathbf U} - \rho_f V_p a$ (the hydrodynamic
+//!   force less the buoyancy of the mean pressure gradient $\rho_f a$ that drives the flow); the
+//!   run stops when $F$ is steady over `window` times $d/U$.
 
 use crate::cases::Kind;
 use crate::config::Case;
@@ -55,8 +56,8 @@ pub struct Monitor {
 
 impl Monitor {
     pub fn new(case: &Case, kind: Kind) -> Self {
-        let direction = match (&case.stream, kind) {
-            (Some(stream), Kind::Towed) => Vector3::from(stream.velocity).normalize(),
+        let direction = match (&case.flow, kind) {
+            (Some(flow), Kind::Towed) => Vector3::from(flow.velocity).normalize(),
             _ => Vector3::from(case.gravity).normalize(),
         };
         Monitor {
@@ -74,9 +75,10 @@ impl Monitor {
         let p = &sim.particles[0];
         let (value, window) = match self.kind {
             Kind::Towed => {
-                let stream = case.stream.expect("a towed case has a stream");
-                let speed = Vector3::from(stream.velocity).norm();
-                let drag = sim.loads[0].force.dot(&self.direction);
+                let flow = case.flow.expect("a towed case has a mean flow");
+                let speed = Vector3::from(flow.velocity).norm();
+                let pressure_gradient = case.fluid.density * p.volume() * sim.driving_acceleration;
+                let drag = sim.loads[0].force.dot(&self.direction) - pressure_gradient;
                 (drag, case.terminal.window * p.diameter / speed)
             }
             Kind::SettlingBox | Kind::SettlingColumn => {
@@ -116,14 +118,14 @@ impl Monitor {
             |fluid_density: f64| (p.density - fluid_density).abs() * g * p.volume();
         match self.kind {
             Kind::Towed => {
-                let stream = case.stream.expect("a towed case has a stream");
+                let flow = case.flow.expect("a towed case has a mean flow");
                 Terminal {
                     status: if self.steady.is_some() {
                         TerminalStatus::Steady
                     } else {
                         TerminalStatus::Unsteady
                     },
-                    velocity: Vector3::from(stream.velocity).norm(),
+                    velocity: Vector3::from(flow.velocity).norm(),
                     drag: self.steady.unwrap_or(self.last),
                 }
             }

@@ -262,6 +262,33 @@ fn a_sweep_killed_with_sigkill_and_started_again_gives_what_an_uninterrupted_one
             "case {id}"
         );
     }
+    // And the two give the same dataset, but for the wall time.
+    let dataset = |sweep: &str| {
+        let out = settle(
+            &["aggregate", sweep, "-o", &format!("{sweep}.csv")],
+            dir.path(),
+        );
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let mut reader = csv::Reader::from_path(dir.path().join(format!("{sweep}.csv"))).unwrap();
+        let header = reader.headers().unwrap().clone();
+        let wall = header.iter().position(|h| h == "wall_time").unwrap();
+        let rows: Vec<Vec<String>> = reader
+            .records()
+            .map(|r| {
+                let r = r.unwrap();
+                let mut row: Vec<String> = r.iter().map(String::from).collect();
+                row.remove(wall);
+                row
+            })
+            .collect();
+        assert_eq!(rows.len(), 4);
+        rows
+    };
+    assert_eq!(dataset("whole"), dataset("killed"));
 }
 
 #[test]
@@ -273,4 +300,31 @@ fn the_bundled_example_spec_gives_three_valid_cases() {
     let spec = settle::sweep::Spec::load(Path::new(path)).unwrap();
     let cases = settle::sweep::cases(&spec).unwrap();
     assert_eq!(cases.len(), 3);
+}
+
+#[test]
+fn every_bundled_case_and_sweep_spec_is_valid() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("sweeps");
+    let (mut cases, mut specs) = (0, 0);
+    for folder in [root.clone(), root.join("examples")] {
+        for entry in std::fs::read_dir(&folder).unwrap().flatten() {
+            let path = entry.path();
+            if path.extension().is_none_or(|e| e != "toml") {
+                continue;
+            }
+            let text = std::fs::read_to_string(&path).unwrap();
+            let name = path.display().to_string();
+            if text.lines().any(|l| l.starts_with("base = ")) {
+                let spec = settle::sweep::Spec::load(&path).unwrap();
+                let expanded = settle::sweep::cases(&spec);
+                assert!(expanded.is_ok(), "{name}: {:?}", expanded.err());
+                specs += 1;
+            } else {
+                let input = settle::config::Input::from_toml(&text, &name);
+                assert!(input.is_ok(), "{name}: {:?}", input.err());
+                cases += 1;
+            }
+        }
+    }
+    assert!(cases >= 9 && specs >= 3, "{cases} cases, {specs} specs");
 }

@@ -21,7 +21,7 @@ pub use rules::check;
 pub use settling_column::{mixture_body_force, SETTLING_TABLE};
 pub use towed::TOWED_TABLE;
 
-use crate::config::CaseError;
+use crate::config::{CaseError, MIN_CELLS_PER_DIAMETER};
 
 /// What a case is, as far as its terminal state and summary go.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -191,6 +191,57 @@ fn time_table(
         ("end_time", toml::Value::Float(end_time)),
         ("dt_max", toml::Value::Float(relaxation / n)),
     ])))
+}
+
+/// The cells per diameter of a dimensionless table (`None`: the least the immersed boundary
+/// allows).
+fn resolution(value: Option<f64>, table_name: &str, file: &str) -> Result<f64, CaseError> {
+    let per_d = value.unwrap_or(MIN_CELLS_PER_DIAMETER);
+    if per_d.is_finite() && per_d >= MIN_CELLS_PER_DIAMETER {
+        return Ok(per_d);
+    }
+    Err(invalid(
+        &format!("{table_name}.cells_per_diameter"),
+        &format!("be ≥ {MIN_CELLS_PER_DIAMETER} (the immersed boundary's least resolution)"),
+        per_d,
+        file,
+    ))
+}
+
+/// Checks an input that may be zero (a yield stress).
+fn non_negative(key: &str, value: f64, file: &str) -> Result<f64, CaseError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(invalid(key, "be ≥ 0", value, file))
+    }
+}
+
+/// The `[domain]` and `[boundary]` tables of a triply periodic box of `size` [m] and `cells`.
+fn periodic_box(size: [f64; 3], cells: [usize; 3]) -> [(&'static str, toml::Value); 2] {
+    let faces = ["x_min", "x_max", "y_min", "y_max", "z_min", "z_max"];
+    let boundary = faces
+        .iter()
+        .map(|f| (f.to_string(), toml::Value::String("periodic".into())))
+        .collect();
+    [
+        (
+            "domain",
+            toml::Value::Table(table([("size", float3(size)), ("cells", int3(cells))])),
+        ),
+        ("boundary", toml::Value::Table(boundary)),
+    ]
+}
+
+/// One `[[particles]]` entry: a sphere of `diameter` and `density` at `position`.
+fn sphere(diameter: f64, density: f64, position: [f64; 3], motion: &str) -> toml::Value {
+    let entry = table([
+        ("diameter", toml::Value::Float(diameter)),
+        ("density", toml::Value::Float(density)),
+        ("position", float3(position)),
+        ("motion", toml::Value::String(motion.into())),
+    ]);
+    toml::Value::Array(vec![toml::Value::Table(entry)])
 }
 
 /// Checks a positive input.

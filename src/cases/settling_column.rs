@@ -22,8 +22,11 @@
 //! `time_table`).
 
 use super::regularisation::{Fluid, RegularisationInputs};
-use super::{float3, int3, invalid, periodic_cells, positive, read_inputs, table, time_table};
-use crate::config::{CaseError, MIN_CELLS_PER_DIAMETER};
+use super::{
+    float3, invalid, non_negative, periodic_box, periodic_cells, positive, read_inputs, resolution,
+    sphere, table, time_table,
+};
+use crate::config::CaseError;
 use crate::observe::relaxation_time;
 use serde::Deserialize;
 use std::f64::consts::PI;
@@ -104,20 +107,9 @@ pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseErr
         )?,
         file,
     )?;
-    let y = inputs.yield_number;
-    if !(y.is_finite() && y >= 0.0) {
-        return Err(invalid(&key("yield_number"), "be ≥ 0", y, file));
-    }
+    let y = non_negative(&key("yield_number"), inputs.yield_number, file)?;
     let n = positive(&key("flow_index"), inputs.flow_index.unwrap_or(1.0), file)?;
-    let per_d = inputs.cells_per_diameter.unwrap_or(MIN_CELLS_PER_DIAMETER);
-    if !(per_d.is_finite() && per_d >= MIN_CELLS_PER_DIAMETER) {
-        return Err(invalid(
-            &key("cells_per_diameter"),
-            &format!("be ≥ {MIN_CELLS_PER_DIAMETER} (the immersed boundary's least resolution)"),
-            per_d,
-            file,
-        ));
-    }
+    let per_d = resolution(inputs.cells_per_diameter, SETTLING_TABLE, file)?;
     let width = positive(&key("width"), inputs.width.unwrap_or(DEFAULT_WIDTH), file)?;
     let height = positive(
         &key("height"),
@@ -153,35 +145,17 @@ pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseErr
     let mut fluid_table = fluid.table(&inputs.regularisation, SETTLING_TABLE, file)?;
     let size = [width * d, width * d, height * d];
     let gravity = [0.0, 0.0, -g];
-    let sphere = PI * d.powi(3) / 6.0;
-    let body_force = mixture_body_force(gravity, rho_f, rho_p, sphere, size.iter().product());
+    let sphere_volume = PI * d.powi(3) / 6.0;
+    let body_force =
+        mixture_body_force(gravity, rho_f, rho_p, sphere_volume, size.iter().product());
     fluid_table.insert("gravity".into(), float3(gravity));
     fluid_table.insert("body_force".into(), float3(body_force));
 
-    let periodic = Value::String("periodic".into());
-    let faces = ["x_min", "x_max", "y_min", "y_max", "z_min", "z_max"];
-    let boundary: toml::Table = faces
-        .iter()
-        .map(|f| (f.to_string(), periodic.clone()))
-        .collect();
-    let particle = table([
-        ("diameter", Value::Float(d)),
-        ("density", Value::Float(rho_p)),
-        (
-            "position",
-            float3([0.5 * size[0], 0.5 * size[1], 0.75 * size[2]]),
-        ),
-        ("motion", Value::String("free".into())),
-    ]);
+    let [domain, boundary] = periodic_box(size, [across, across, along]);
+    let centre = [0.5 * size[0], 0.5 * size[1], 0.75 * size[2]];
     Ok(table([
-        (
-            "domain",
-            Value::Table(table([
-                ("size", float3(size)),
-                ("cells", int3([across, across, along])),
-            ])),
-        ),
-        ("boundary", Value::Table(boundary)),
+        domain,
+        boundary,
         ("fluid", Value::Table(fluid_table)),
         (
             "time",
@@ -193,6 +167,6 @@ pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseErr
                 file,
             )?,
         ),
-        ("particles", Value::Array(vec![Value::Table(particle)])),
+        ("particles", sphere(d, rho_p, centre, "free")),
     ]))
 }

@@ -14,8 +14,11 @@
 //! time of a neutrally buoyant sphere (`steps_per_relaxation`, see `time_table`).
 
 use super::regularisation::{Fluid, RegularisationInputs};
-use super::{float3, int3, invalid, periodic_cells, positive, read_inputs, table, time_table};
-use crate::config::{CaseError, MIN_CELLS_PER_DIAMETER};
+use super::{
+    float3, non_negative, periodic_box, periodic_cells, positive, read_inputs, resolution, sphere,
+    table, time_table,
+};
+use crate::config::CaseError;
 use crate::observe::relaxation_time;
 use serde::Deserialize;
 use toml::Value;
@@ -58,20 +61,9 @@ pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseErr
         hint: "Re = ρ_f U^(2−n) d^n / K, e.g. 1".into(),
     })?;
     let reynolds = positive(&key("reynolds"), reynolds, file)?;
-    let bi = inputs.bingham;
-    if !(bi.is_finite() && bi >= 0.0) {
-        return Err(invalid(&key("bingham"), "be ≥ 0", bi, file));
-    }
+    let bi = non_negative(&key("bingham"), inputs.bingham, file)?;
     let n = positive(&key("flow_index"), inputs.flow_index.unwrap_or(1.0), file)?;
-    let per_d = inputs.cells_per_diameter.unwrap_or(MIN_CELLS_PER_DIAMETER);
-    if !(per_d.is_finite() && per_d >= MIN_CELLS_PER_DIAMETER) {
-        return Err(invalid(
-            &key("cells_per_diameter"),
-            &format!("be ≥ {MIN_CELLS_PER_DIAMETER} (the immersed boundary's least resolution)"),
-            per_d,
-            file,
-        ));
-    }
+    let per_d = resolution(inputs.cells_per_diameter, TOWED_TABLE, file)?;
     let length = positive(
         &key("length"),
         inputs.length.unwrap_or(DEFAULT_LENGTH),
@@ -104,28 +96,11 @@ pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseErr
     };
     let fluid_table = fluid.table(&inputs.regularisation, TOWED_TABLE, file)?;
     let size = [length * d, width * d, width * d];
-    let periodic = Value::String("periodic".into());
-    let faces = ["x_min", "x_max", "y_min", "y_max", "z_min", "z_max"];
-    let boundary: toml::Table = faces
-        .iter()
-        .map(|f| (f.to_string(), periodic.clone()))
-        .collect();
-    let particle = table([
-        ("diameter", Value::Float(d)),
-        ("density", Value::Float(rho_f)),
-        ("position", float3(size.map(|s| 0.5 * s))),
-        ("motion", Value::String("fixed".into())),
-    ]);
     let flow = table([("mean_velocity", float3([u, 0.0, 0.0]))]);
+    let [domain, boundary] = periodic_box(size, [along, across, across]);
     Ok(table([
-        (
-            "domain",
-            Value::Table(table([
-                ("size", float3(size)),
-                ("cells", int3([along, across, across])),
-            ])),
-        ),
-        ("boundary", Value::Table(boundary)),
+        domain,
+        boundary,
         ("fluid", Value::Table(fluid_table)),
         ("flow", Value::Table(flow)),
         (
@@ -138,6 +113,9 @@ pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseErr
                 file,
             )?,
         ),
-        ("particles", Value::Array(vec![Value::Table(particle)])),
+        (
+            "particles",
+            sphere(d, rho_f, size.map(|s| 0.5 * s), "fixed"),
+        ),
     ]))
 }

@@ -62,42 +62,35 @@ pub fn max_divergence(grid: &Grid, velocity: &[Field; 3]) -> f64 {
     )
 }
 
+/// $\sum f(u)$ over the unknown faces of `field`, velocity component `c`.
+fn sum_over_faces(grid: &Grid, c: usize, field: &Field, f: impl Fn(f64) -> f64 + Sync) -> f64 {
+    let layout = grid.face_layout(c);
+    let (lo, hi) = layout.range[0];
+    sum_rows(
+        layout.rows_j(),
+        layout.rows_k(),
+        layout.unknowns(),
+        |j, k| {
+            let row = field.index(0, j, k);
+            field.data[row + lo..=row + hi].iter().map(|&u| f(u)).sum()
+        },
+    )
+}
+
 /// The mean of each velocity component over its unknown faces [m/s] (on a periodic axis,
 /// the volume average of the fluid, fictitious fluid inside spheres included).
 pub fn mean_velocity(grid: &Grid, velocity: &[Field; 3]) -> [f64; 3] {
     std::array::from_fn(|c| {
-        let layout = grid.face_layout(c);
-        let (lo, hi) = layout.range[0];
-        let field = &velocity[c];
-        let sum = sum_rows(
-            layout.rows_j(),
-            layout.rows_k(),
-            layout.unknowns(),
-            |j, k| {
-                let row = field.index(0, j, k);
-                field.data[row + lo..=row + hi].iter().sum()
-            },
-        );
-        sum / layout.unknowns() as f64
+        let faces = grid.face_layout(c).unknowns() as f64;
+        sum_over_faces(grid, c, &velocity[c], |u| u) / faces
     })
 }
 
 /// $\tfrac12 \rho \sum u^2 \Delta V$ over every component's unknown faces [J].
 pub fn kinetic_energy(grid: &Grid, velocity: &[Field; 3], density: f64) -> f64 {
-    let mut sum = 0.0;
-    for (c, field) in velocity.iter().enumerate() {
-        let layout = grid.face_layout(c);
-        let (lo, hi) = layout.range[0];
-        sum += sum_rows(
-            layout.rows_j(),
-            layout.rows_k(),
-            layout.unknowns(),
-            |j, k| {
-                let row = field.index(0, j, k);
-                field.data[row + lo..=row + hi].iter().map(|u| u * u).sum()
-            },
-        );
-    }
+    let sum: f64 = (0..3)
+        .map(|c| sum_over_faces(grid, c, &velocity[c], |u| u * u))
+        .sum();
     0.5 * density * sum * grid.cell_volume()
 }
 

@@ -205,3 +205,15 @@ fn a_case_run_on_1_and_on_2_threads_gives_the_same_summary() {
     assert_eq!(one["status"], "unsteady", "{one}");
     assert_eq!(one, two);
 }
+
+#[test]
+fn a_light_sphere_rises_and_its_velocity_is_counted_along_its_buoyant_weight() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = column(10.0, 0.0)
+        .replace("density_ratio = 2.0", "density_ratio = 0.8")
+        .replace("[output]", "duration = 3.0\n[output]");
+    let s = run_summary(dir.path(), "light", &text, "2");
+    let u = s["outputs"]["velocity"].as_f64().unwrap();
+    assert!(u > 0.0, "{s}");
+    assert!(s["groups"]["re"].as_f64().unwrap() > 0.0, "{s}");
+}

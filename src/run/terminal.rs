@@ -1,6 +1,7 @@
 //! The terminal state of a run of a kind (`observe::terminal` gives the criterion):
 //!
-//! - `settling-column`: the settling velocity is the sphere's velocity along $\hat{\mathbf g}$
+//! - `settling-column`: the settling velocity is the sphere's velocity along its buoyant weight
+//!   ($\hat{\mathbf g}$ for a heavy sphere, $-\hat{\mathbf g}$ for a light one)
 //!   relative to the mean velocity of the fluid outside it,
 //!   $U = U_p - \bar u_f$, $\bar u_f = (L^3\,\bar u - V_p U_p)/(L^3 - V_p)$ with $\bar u$ the
 //!   mean over the grid; the run stops when $U$ is steady over `window` relaxation times.
@@ -56,9 +57,19 @@ pub struct Monitor {
 
 impl Monitor {
     pub fn new(case: &Case, kind: Kind) -> Self {
+        // The direction of the motion: the flow past a towed sphere, else that of the buoyant
+        // weight (down for a heavy sphere, up for a light one).
         let direction = match (&case.flow, kind) {
             (Some(flow), Kind::Towed) => Vector3::from(flow.velocity).normalize(),
-            _ => Vector3::from(case.gravity).normalize(),
+            _ => {
+                let heavy = case.particles[0].density > case.fluid.density;
+                let down = Vector3::from(case.gravity).normalize();
+                if heavy {
+                    down
+                } else {
+                    -down
+                }
+            }
         };
         Monitor {
             kind,

@@ -217,3 +217,17 @@ fn a_light_sphere_rises_and_its_velocity_is_counted_along_its_buoyant_weight() {
     assert!(u > 0.0, "{s}");
     assert!(s["groups"]["re"].as_f64().unwrap() > 0.0, "{s}");
 }
+
+#[test]
+fn a_sphere_whose_coupling_blows_up_stops_with_a_diagnostic_when_its_step_collapses() {
+    // At ρ_p/ρ_f = 0.5 the explicit coupling of this coarse column is unstable: the velocity
+    // grows without bound while the CFL step shrinks to keep the CFL number in range.
+    let dir = tempfile::tempdir().unwrap();
+    let text = column(10.0, 0.0).replace("density_ratio = 2.0", "density_ratio = 0.5");
+    std::fs::write(dir.path().join("unstable.toml"), text).unwrap();
+    let out = settle(&["run", "unstable.toml", "--out", "unstable"], dir.path());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("the time step collapsed"), "{stderr}");
+    assert!(dir.path().join("unstable/fields/last_good.vtr").exists());
+}

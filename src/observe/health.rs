@@ -1,9 +1,14 @@
 //! The health check, run every `health.every` steps: a state is healthy when every velocity is
-//! finite, $\Delta t \sum_d \max|u_d|/h_d \le C_\text{max}$ and
-//! $\max|\nabla\cdot u|\,\Delta t \le \epsilon_\text{max}$. A failure names the first rule broken.
+//! finite, $\Delta t \sum_d \max|u_d|/h_d \le C_\text{max}$,
+//! $\max|\nabla\cdot u|\,\Delta t \le \epsilon_\text{max}$, and the step has not collapsed to
+//! below [`MIN_STEP_RATIO`] of the longest so far (a CFL step shrinking without end is a blow-up
+//! that the CFL number itself never shows). A failure names the first rule broken.
 
 use crate::fluid::{cfl_number, max_divergence};
 use crate::grid::{Field, Grid};
+
+/// A step shorter than this share of the longest step so far has collapsed.
+pub const MIN_STEP_RATIO: f64 = 1e-6;
 
 /// The limits of a healthy state.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -21,6 +26,8 @@ pub enum HealthFailure {
     Cfl { cfl: f64, limit: f64 },
     #[error("max|div u| dt = {value:.3e} exceeds health.max_divergence = {limit:e}")]
     Divergence { value: f64, limit: f64 },
+    #[error("the time step collapsed to {dt:.3e} s, below {MIN_STEP_RATIO:e} of the longest so far ({longest:.3e} s): the velocity is growing without bound")]
+    StepCollapse { dt: f64, longest: f64 },
 }
 
 /// Checks `velocity` after a step of `dt`.
@@ -49,6 +56,15 @@ pub fn check_health(
             value: divergence,
             limit: limits.max_divergence,
         });
+    }
+    Ok(())
+}
+
+/// Checks that the step the time-step control chose, `dt` (before any shortening to land on
+/// the end time), has not collapsed against the longest so far, `longest`.
+pub fn check_step(dt: f64, longest: f64) -> Result<(), HealthFailure> {
+    if dt < MIN_STEP_RATIO * longest {
+        return Err(HealthFailure::StepCollapse { dt, longest });
     }
     Ok(())
 }

@@ -29,7 +29,7 @@ use crate::dem::Overlap;
 use crate::fluid::{cfl_number, kinetic_energy, max_divergence, StepStats, YieldDiagnostics};
 use crate::grid::Field;
 use crate::io::{write_atomic, ParticleRow, SeriesRow, TimeSeries};
-use crate::observe::{check_health, yielded_envelope, HealthFailure, HealthLimits};
+use crate::observe::{check_health, check_step, yielded_envelope, HealthFailure, HealthLimits};
 use crate::particles::{closest_approach, Approach};
 use crate::rheology::ViscosityLaw;
 use crate::simulation::Simulation;
@@ -220,6 +220,7 @@ pub fn run_case(
     let mut last_progress = Instant::now();
     let mut monitor = case.kind.map(|kind| Monitor::new(case, kind));
     let mut last_stats = StepStats::default();
+    let mut longest_step: f64 = 0.0;
 
     let reason = loop {
         let state = &sim.state;
@@ -242,11 +243,13 @@ pub fn run_case(
                     })?
             }
         };
+        let chosen_step = dt;
         if let StopControl::EndTime(t_end) = case.time.stop {
             dt = dt.min(t_end - state.time);
         }
         let stats = sim.step(dt).fluid;
         last_stats = stats;
+        longest_step = longest_step.max(chosen_step);
         let state = &sim.state;
         let converged = stats.pressure.converged && stats.viscous.converged;
         if !warned_unconverged && !converged {
@@ -265,7 +268,9 @@ pub fn run_case(
         let health_due = state.step % case.health.every == 0;
         let series_due = state.step % case.output.series_every == 0;
         if health_due {
-            if let Err(failure) = check_health(&grid, &state.velocity, dt, &limits) {
+            let healthy = check_health(&grid, &state.velocity, dt, &limits)
+                .and_then(|()| check_step(chosen_step, longest_step));
+            if let Err(failure) = healthy {
                 let saved = fields_dir.join("last_good.vtr");
                 write_fields(
                     &saved,

@@ -368,8 +368,7 @@ pub fn run_case(
         last: series.rows().last().copied(),
         out: out.to_path_buf(),
     };
-    let last = series.rows().last();
-    let envelope = last.map(|r| (r.envelope_along, r.envelope_across));
+    let envelope = report.last.map(|r| (r.envelope_along, r.envelope_across));
     let terminal = monitor.map(|m| m.terminal(case));
     write_summary(out, &summarise(case, &report, terminal, envelope))?;
     Ok(report)

@@ -244,6 +244,25 @@ fn sphere(diameter: f64, density: f64, position: [f64; 3], motion: &str) -> toml
     toml::Value::Array(vec![toml::Value::Table(entry)])
 }
 
+/// Default reference scales of a dimensionless table: $d$ [m] and $\rho_f$ [kg/m³].
+pub const DEFAULT_DIAMETER: f64 = 0.01;
+pub const DEFAULT_FLUID_DENSITY: f64 = 1000.0;
+
+/// The positive input `table_name.name`, or `default` when it is not given.
+fn positive_or(
+    table_name: &str,
+    name: &str,
+    value: Option<f64>,
+    default: f64,
+    file: &str,
+) -> Result<f64, CaseError> {
+    positive(
+        &format!("{table_name}.{name}"),
+        value.unwrap_or(default),
+        file,
+    )
+}
+
 /// Checks a positive input.
 fn positive(key: &str, value: f64, file: &str) -> Result<f64, CaseError> {
     if value.is_finite() && value > 0.0 {

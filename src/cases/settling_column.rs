@@ -23,9 +23,10 @@
 
 use super::regularisation::{Fluid, RegularisationInputs};
 use super::{
-    float3, invalid, non_negative, periodic_box, periodic_cells, positive, read_inputs, resolution,
-    sphere, table, time_table,
+    float3, invalid, non_negative, periodic_box, periodic_cells, positive, positive_or,
+    read_inputs, resolution, sphere, table, time_table,
 };
+use super::{DEFAULT_DIAMETER, DEFAULT_FLUID_DENSITY};
 use crate::config::CaseError;
 use crate::observe::relaxation_time;
 use serde::Deserialize;
@@ -108,26 +109,38 @@ pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseErr
         file,
     )?;
     let y = non_negative(&key("yield_number"), inputs.yield_number, file)?;
-    let n = positive(&key("flow_index"), inputs.flow_index.unwrap_or(1.0), file)?;
+    let n = positive_or(SETTLING_TABLE, "flow_index", inputs.flow_index, 1.0, file)?;
     let per_d = resolution(inputs.cells_per_diameter, SETTLING_TABLE, file)?;
-    let width = positive(&key("width"), inputs.width.unwrap_or(DEFAULT_WIDTH), file)?;
-    let height = positive(
-        &key("height"),
-        inputs.height.unwrap_or(DEFAULT_HEIGHT),
+    let width = positive_or(SETTLING_TABLE, "width", inputs.width, DEFAULT_WIDTH, file)?;
+    let height = positive_or(
+        SETTLING_TABLE,
+        "height",
+        inputs.height,
+        DEFAULT_HEIGHT,
         file,
     )?;
-    let duration = positive(
-        &key("duration"),
-        inputs.duration.unwrap_or(DEFAULT_DURATION),
+    let duration = positive_or(
+        SETTLING_TABLE,
+        "duration",
+        inputs.duration,
+        DEFAULT_DURATION,
         file,
     )?;
-    let d = positive(&key("diameter"), inputs.diameter.unwrap_or(0.01), file)?;
-    let rho_f = positive(
-        &key("fluid_density"),
-        inputs.fluid_density.unwrap_or(1000.0),
+    let d = positive_or(
+        SETTLING_TABLE,
+        "diameter",
+        inputs.diameter,
+        DEFAULT_DIAMETER,
         file,
     )?;
-    let g = positive(&key("gravity"), inputs.gravity.unwrap_or(9.81), file)?;
+    let rho_f = positive_or(
+        SETTLING_TABLE,
+        "fluid_density",
+        inputs.fluid_density,
+        DEFAULT_FLUID_DENSITY,
+        file,
+    )?;
+    let g = positive_or(SETTLING_TABLE, "gravity", inputs.gravity, 9.81, file)?;
     let cells_per_diameter = key("cells_per_diameter");
     let across = periodic_cells(&key("width"), width, per_d, &cells_per_diameter, file)?;
     let along = periodic_cells(&key("height"), height, per_d, &cells_per_diameter, file)?;

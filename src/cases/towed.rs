@@ -15,9 +15,10 @@
 
 use super::regularisation::{Fluid, RegularisationInputs};
 use super::{
-    float3, non_negative, periodic_box, periodic_cells, positive, read_inputs, resolution, sphere,
-    table, time_table,
+    float3, non_negative, periodic_box, periodic_cells, positive, positive_or, read_inputs,
+    resolution, sphere, table, time_table,
 };
+use super::{DEFAULT_DIAMETER, DEFAULT_FLUID_DENSITY};
 use crate::config::CaseError;
 use crate::observe::relaxation_time;
 use serde::Deserialize;
@@ -62,26 +63,32 @@ pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseErr
     })?;
     let reynolds = positive(&key("reynolds"), reynolds, file)?;
     let bi = non_negative(&key("bingham"), inputs.bingham, file)?;
-    let n = positive(&key("flow_index"), inputs.flow_index.unwrap_or(1.0), file)?;
+    let n = positive_or(TOWED_TABLE, "flow_index", inputs.flow_index, 1.0, file)?;
     let per_d = resolution(inputs.cells_per_diameter, TOWED_TABLE, file)?;
-    let length = positive(
-        &key("length"),
-        inputs.length.unwrap_or(DEFAULT_LENGTH),
+    let length = positive_or(TOWED_TABLE, "length", inputs.length, DEFAULT_LENGTH, file)?;
+    let width = positive_or(TOWED_TABLE, "width", inputs.width, DEFAULT_WIDTH, file)?;
+    let duration = positive_or(
+        TOWED_TABLE,
+        "duration",
+        inputs.duration,
+        DEFAULT_DURATION,
         file,
     )?;
-    let width = positive(&key("width"), inputs.width.unwrap_or(DEFAULT_WIDTH), file)?;
-    let duration = positive(
-        &key("duration"),
-        inputs.duration.unwrap_or(DEFAULT_DURATION),
+    let d = positive_or(
+        TOWED_TABLE,
+        "diameter",
+        inputs.diameter,
+        DEFAULT_DIAMETER,
         file,
     )?;
-    let d = positive(&key("diameter"), inputs.diameter.unwrap_or(0.01), file)?;
-    let rho_f = positive(
-        &key("fluid_density"),
-        inputs.fluid_density.unwrap_or(1000.0),
+    let rho_f = positive_or(
+        TOWED_TABLE,
+        "fluid_density",
+        inputs.fluid_density,
+        DEFAULT_FLUID_DENSITY,
         file,
     )?;
-    let u = positive(&key("speed"), inputs.speed.unwrap_or(0.1), file)?;
+    let u = positive_or(TOWED_TABLE, "speed", inputs.speed, 0.1, file)?;
     let cells_per_diameter = key("cells_per_diameter");
     let along = periodic_cells(&key("length"), length, per_d, &cells_per_diameter, file)?;
     let across = periodic_cells(&key("width"), width, per_d, &cells_per_diameter, file)?;

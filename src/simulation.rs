@@ -26,10 +26,10 @@
 //! limits yield-stress settling runs until the coupling is made implicit.
 
 use crate::config::Case;
-use crate::dem::{Dem, Lubricant, Lubrication, Overlap, DEFAULT_ROUGHNESS};
+use crate::dem::{ContactState, Dem, Lubricant, Lubrication, Overlap, DEFAULT_ROUGHNESS};
 use crate::fluid::{Both, FluidSolver, FluidState, MeanFlow, StepStats, UniformStream};
-use crate::grid::Grid;
-use crate::ibm::ImmersedSpheres;
+use crate::grid::{Field, Grid};
+use crate::ibm::{ForcingState, ImmersedSpheres};
 use crate::particles::{advance, HydrodynamicLoad, Motion, Particle};
 use crate::rheology::ViscosityLaw;
 use nalgebra::Vector3;
@@ -53,6 +53,21 @@ pub struct Simulation {
     /// The contacts and their lubrication, if the case has them.
     dem: Option<(Dem, Lubrication)>,
     gravity: Vector3<f64>,
+}
+
+/// Everything a [`Simulation`] carries from one step to the next, and nothing it rebuilds from
+/// its case: what a checkpoint holds, so that a run continued from it takes the same steps,
+/// bit for bit, as one never stopped.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct SimulationState {
+    pub fluid: FluidState,
+    /// The last pressure increment, the initial guess of the next projection.
+    pub pressure_increment: Field,
+    pub particles: Vec<Particle>,
+    pub loads: Vec<HydrodynamicLoad>,
+    pub forcing: Option<ForcingState>,
+    pub contacts: Option<ContactState>,
+    pub driving_acceleration: f64,
 }
 
 /// What a coupled step did.
@@ -109,6 +124,64 @@ impl Simulation {
             driving_acceleration: 0.0,
             gravity: Vector3::from(case.gravity),
         }
+    }
+
+    /// The state to checkpoint.
+    pub fn save(&self) -> SimulationState {
+        SimulationState {
+            fluid: self.state.clone(),
+            pressure_increment: self.solver.projection.increment.clone(),
+            particles: self.particles.clone(),
+            loads: self.loads.clone(),
+            forcing: self.ibm.as_ref().map(ImmersedSpheres::save),
+            contacts: self.dem.as_ref().map(|(dem, _)| dem.save()),
+            driving_acceleration: self.driving_acceleration,
+        }
+    }
+
+    /// The simulation of `case` continued from `saved`; refused (with why) when `saved` is not
+    /// a state of this case's grid, spheres and contacts.
+    pub fn resume(case: &Case, saved: SimulationState) -> Result<Self, String> {
+        let mut sim = Simulation::new(case);
+        let fields_fit = saved
+            .fluid
+            .velocity
+            .iter()
+            .chain(&saved.fluid.previous_velocity)
+            .chain(&saved.fluid.previous_advection)
+            .chain([&saved.fluid.pressure, &saved.pressure_increment])
+            .all(|f| {
+                f.dims == sim.state.pressure.dims && f.data.len() == sim.state.pressure.data.len()
+            });
+        if !fields_fit {
+            return Err(format!(
+                "the checkpoint's fields are not on the case's grid of {:?} cells",
+                case.grid.cells
+            ));
+        }
+        if saved.particles.len() != sim.particles.len() || saved.loads.len() != sim.loads.len() {
+            return Err(format!(
+                "the checkpoint holds {} spheres, the case {}",
+                saved.particles.len(),
+                sim.particles.len()
+            ));
+        }
+        match (sim.ibm.as_mut(), saved.forcing) {
+            (Some(ibm), Some(forcing)) => ibm.restore(forcing)?,
+            (None, None) => {}
+            _ => return Err("the checkpoint and the case differ in having spheres".into()),
+        }
+        match (sim.dem.as_mut(), saved.contacts) {
+            (Some((dem, _)), Some(contacts)) => dem.restore(contacts)?,
+            (None, None) => {}
+            _ => return Err("the checkpoint and the case differ in having contacts".into()),
+        }
+        sim.state = saved.fluid;
+        sim.solver.projection.increment = saved.pressure_increment;
+        sim.particles = saved.particles;
+        sim.loads = saved.loads;
+        sim.driving_acceleration = saved.driving_acceleration;
+        Ok(sim)
     }
 
     pub fn grid(&self) -> &Grid {

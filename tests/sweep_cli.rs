@@ -191,6 +191,7 @@ fn a_sweep_killed_with_sigkill_and_started_again_gives_what_an_uninterrupted_one
         "base = \"base.toml\"\n[[axes]]\nkey = \"fluid.viscosity\"\nvalues = [0.01, 0.02, 0.03, 0.04]",
     )
     .unwrap();
+    // A checkpoint at every health check (every 10 steps).
     let run = |out: &str| {
         std::process::Command::new(env!("CARGO_BIN_EXE_settle"))
             .args([
@@ -201,6 +202,8 @@ fn a_sweep_killed_with_sigkill_and_started_again_gives_what_an_uninterrupted_one
                 out,
                 "--threads-per-job",
                 "1",
+                "--checkpoint-interval",
+                "1e-9",
             ])
             .current_dir(dir.path())
             .stdout(std::process::Stdio::null())
@@ -209,12 +212,13 @@ fn a_sweep_killed_with_sigkill_and_started_again_gives_what_an_uninterrupted_one
             .unwrap()
     };
     assert!(run("whole").wait().unwrap().success());
-    // Kill the second sweep once its second case is running.
+    // Kill the second sweep once its second case is running and has a checkpoint.
     let mut child = run("killed");
     let cases = dir.path().join("killed/cases");
     let running = |folder: &Path| {
         std::fs::read_to_string(folder.join("status.json")).is_ok_and(|s| s.contains("running"))
     };
+    let checkpointed = |folder: &Path| running(folder) && folder.join("checkpoint.bin").exists();
     let clock = std::time::Instant::now();
     let mut killed_mid_case = false;
     while clock.elapsed().as_secs() < 60 {
@@ -225,7 +229,7 @@ fn a_sweep_killed_with_sigkill_and_started_again_gives_what_an_uninterrupted_one
                 .count()
         });
         let busy = std::fs::read_dir(&cases)
-            .is_ok_and(|mut entries| entries.any(|e| e.is_ok_and(|e| running(&e.path()))));
+            .is_ok_and(|mut entries| entries.any(|e| e.is_ok_and(|e| checkpointed(&e.path()))));
         if done >= 1 && busy {
             child.kill().unwrap();
             killed_mid_case = true;
@@ -241,7 +245,18 @@ fn a_sweep_killed_with_sigkill_and_started_again_gives_what_an_uninterrupted_one
         .filter(|e| running(&e.path()))
         .count();
     assert_eq!(left_running, 1, "SIGKILL left one case running");
+    let interrupted: Vec<_> = std::fs::read_dir(&cases)
+        .unwrap()
+        .flatten()
+        .filter(|e| running(&e.path()))
+        .map(|e| e.path())
+        .collect();
     assert!(run("killed").wait().unwrap().success());
+    let log = std::fs::read_to_string(interrupted[0].join("run.log")).unwrap();
+    assert!(
+        log.contains("resumed from"),
+        "the interrupted case started over: {log}"
+    );
     let (whole, resumed) = (
         read_manifest(&dir.path().join("whole")),
         read_manifest(&dir.path().join("killed")),

@@ -24,7 +24,7 @@ pub use towed::TOWED_TABLE;
 use crate::config::{CaseError, MIN_CELLS_PER_DIAMETER};
 
 /// What a case is, as far as its terminal state and summary go.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Kind {
     SettlingBox,
     SettlingColumn,

@@ -1,5 +1,5 @@
 //! The command line: one file per subcommand. `run` maps every outcome to an exit status:
-//! 0 success, 1 a failed run or verification, 2 bad input.
+//! 0 success, 1 a failed run or verification, 2 bad input, 3 a run paused at its checkpoint.
 
 mod aggregate;
 mod bench;
@@ -14,13 +14,15 @@ use std::process::ExitCode;
 pub const EXIT_FAILED: u8 = 1;
 /// Exit status of bad input (case file, arguments).
 pub const EXIT_BAD_INPUT: u8 = 2;
+/// Exit status of a run paused at its checkpoint (`settle run --pause-at-step`, `--wall-limit`).
+pub const EXIT_PAUSED: u8 = 3;
 
 #[derive(Debug, Parser)]
 #[command(
     name = "settle",
     version,
     about = "Fully-resolved simulations of particles settling in yield-stress fluids",
-    after_help = "Examples:\n  settle run sweeps/examples/cavity.toml --out runs/cavity\n  settle verify --quick\n  settle bench fluid --n 64 --steps 20\n  settle sweep run sweeps/examples/cavity_reynolds.toml\n  settle aggregate runs/cavity_reynolds -o data/cavity_reynolds.csv\n\nExit status: 0 success, 1 failed run or verification, 2 bad input."
+    after_help = "Examples:\n  settle run sweeps/examples/cavity.toml --out runs/cavity\n  settle verify --quick\n  settle bench fluid --n 64 --steps 20\n  settle sweep run sweeps/examples/cavity_reynolds.toml\n  settle aggregate runs/cavity_reynolds -o data/cavity_reynolds.csv\n\nExit status: 0 success, 1 failed run or verification, 2 bad input, 3 run paused."
 )]
 pub struct Cli {
     #[command(subcommand)]
@@ -59,6 +61,14 @@ impl Failure {
             message: message.into(),
         }
     }
+
+    /// Not a failure: the run stopped at a checkpoint as asked, and says how to go on.
+    pub fn paused(message: impl Into<String>) -> Self {
+        Failure {
+            status: EXIT_PAUSED,
+            message: message.into(),
+        }
+    }
 }
 
 /// Runs the parsed command line.
@@ -94,6 +104,10 @@ pub fn main() -> ExitCode {
     let cli = Cli::parse();
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
+        Err(failure) if failure.status == EXIT_PAUSED => {
+            eprintln!("{}", failure.message);
+            ExitCode::from(failure.status)
+        }
         Err(failure) => {
             eprintln!("error: {}", failure.message);
             ExitCode::from(failure.status)

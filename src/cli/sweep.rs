@@ -3,6 +3,7 @@
 
 use super::Failure;
 use crate::io::write_atomic;
+use crate::run::DEFAULT_CHECKPOINT_INTERVAL;
 use crate::sweep::{cases, run_sweep, Counts, Options, Shard, Solver, Spec, SweepCase};
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -18,7 +19,7 @@ pub enum SweepCommand {
 /// Run the cases of a sweep spec (skipping those already done).
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Examples:\n  settle sweep run sweeps/examples/cavity_reynolds.toml\n  settle sweep run spec.toml --jobs 2 --threads-per-job 1\n  settle sweep run spec.toml --shard 0/4   (one of four processes)\n\nEach case runs in SWEEP_DIR/cases/<id>/ (id: a hash of its resolved case file); SWEEP_DIR/manifest.json lists\nevery case and its state. Started again, a sweep skips the done cases and reruns the interrupted ones.\nExit status: 0 every case done, 1 some case failed (the others still ran), 2 bad spec."
+    after_help = "Examples:\n  settle sweep run sweeps/examples/cavity_reynolds.toml\n  settle sweep run spec.toml --jobs 2 --threads-per-job 1\n  settle sweep run spec.toml --shard 0/4   (one of four processes)\n\nEach case runs in SWEEP_DIR/cases/<id>/ (id: a hash of its resolved case file); SWEEP_DIR/manifest.json lists\nevery case and its state. Started again, a sweep skips the done cases and continues the interrupted ones from their checkpoints.\nExit status: 0 every case done, 1 some case failed (the others still ran), 2 bad spec."
 )]
 pub struct SweepRunArgs {
     /// The sweep spec (TOML); see docs/SWEEP.md.
@@ -38,6 +39,9 @@ pub struct SweepRunArgs {
     /// Run the cases that failed before again.
     #[arg(long)]
     pub retry_failed: bool,
+    /// Wall time between each running case's checkpoints [s].
+    #[arg(long, value_name = "SECONDS", default_value_t = DEFAULT_CHECKPOINT_INTERVAL)]
+    pub checkpoint_interval: f64,
 }
 
 /// Write a Slurm array job script whose tasks run the shards of a sweep.
@@ -94,6 +98,12 @@ fn load(spec: &Path, out: Option<&Path>) -> Result<(Spec, Vec<SweepCase>, PathBu
 
 fn run_command(args: SweepRunArgs) -> Result<(), Failure> {
     let (spec, cases, out) = load(&args.spec, args.out.as_deref())?;
+    let interval = args.checkpoint_interval;
+    if !(interval.is_finite() && interval > 0.0) {
+        return Err(Failure::bad_input(format!(
+            "--checkpoint-interval must be a positive number of seconds, not {interval}"
+        )));
+    }
     let jobs = usize::from(args.jobs);
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let threads_per_job = args
@@ -127,7 +137,10 @@ fn run_command(args: SweepRunArgs) -> Result<(), Failure> {
             c.done, c.running, c.failed
         ));
     };
-    let report = run_sweep(&spec.file, &cases, &out, &Solver, &options, &show)
+    let solver = Solver {
+        checkpoint_interval: args.checkpoint_interval,
+    };
+    let report = run_sweep(&spec.file, &cases, &out, &solver, &options, &show)
         .map_err(|e| Failure::failed(e.to_string()))?;
     bar.finish_and_clear();
     let c = report.counts;
@@ -173,7 +186,7 @@ fn slurm_command(args: SlurmArgs) -> Result<(), Failure> {
         r#"#!/bin/bash
 # Written by `settle sweep slurm {spec_file}`: {count} cases in {shards} array tasks; task i runs
 # the cases whose index is i modulo {shards}. Submit with `sbatch {script}`; submitting again
-# resumes the sweep (done cases are skipped, interrupted ones run again).
+# resumes the sweep (done cases are skipped, interrupted ones continue from their checkpoints).
 #SBATCH --job-name=settle-sweep
 #SBATCH --array=0-{last}
 #SBATCH --ntasks=1

@@ -22,6 +22,7 @@ pub use material::{
 };
 pub use neighbours::{Domain, NeighbourList};
 pub use system::{
-    ContactLoad, Dem, DemSettings, Energy, Overlap, Touching, DEFAULT_STEPS_PER_COLLISION,
+    ContactLoad, ContactState, Dem, DemSettings, Energy, Overlap, Touching,
+    DEFAULT_STEPS_PER_COLLISION,
 };
 pub use walls::{Wall, WallContact, WallShape};

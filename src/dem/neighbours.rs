@@ -68,7 +68,7 @@ impl Domain {
 }
 
 /// A Verlet list of candidate contact pairs.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct NeighbourList {
     /// $s$ [m].
     pub skin: f64,

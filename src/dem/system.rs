@@ -62,7 +62,7 @@ pub struct DemSettings {
 }
 
 /// The contact force and torque on one sphere.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct ContactLoad {
     pub force: Vector3<f64>,
     pub torque: Vector3<f64>,
@@ -145,6 +145,17 @@ pub struct Dem {
     work: Workspace,
 }
 
+/// The evolving part of [`Dem`], as a checkpoint keeps it.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct ContactState {
+    neighbours: NeighbourList,
+    pair_springs: Vec<Vector3<f64>>,
+    touching: usize,
+    near_walls: Vec<u32>,
+    wall_springs: Vec<Vector3<f64>>,
+    loads: Option<Vec<ContactLoad>>,
+}
+
 /// The buffers of one evaluation.
 #[derive(Debug, Clone, Default)]
 struct Workspace {
@@ -207,6 +218,39 @@ impl Dem {
             loads: None,
             work: Workspace::default(),
         }
+    }
+
+    /// What the contacts carry from step to step (the neighbour list, the tangential springs
+    /// and the loads at the current positions), for a checkpoint.
+    pub fn save(&self) -> ContactState {
+        ContactState {
+            neighbours: self.neighbours.clone(),
+            pair_springs: self.pair_springs.clone(),
+            touching: self.touching,
+            near_walls: self.near_walls.clone(),
+            wall_springs: self.wall_springs.clone(),
+            loads: self.loads.clone(),
+        }
+    }
+
+    /// Takes back what [`Self::save`] saved; refused when its springs do not match its lists or
+    /// these walls.
+    pub fn restore(&mut self, state: ContactState) -> Result<(), String> {
+        let walls = self.walls.len();
+        if state.pair_springs.len() != state.neighbours.pairs.len()
+            || state.wall_springs.len() != state.near_walls.len() * walls
+        {
+            return Err(format!(
+                "the checkpoint's contact springs do not match its neighbour lists and the case's {walls} walls"
+            ));
+        }
+        self.neighbours = state.neighbours;
+        self.pair_springs = state.pair_springs;
+        self.touching = state.touching;
+        self.near_walls = state.near_walls;
+        self.wall_springs = state.wall_springs;
+        self.loads = state.loads;
+        Ok(())
     }
 
     /// Neighbour-list builds so far.

@@ -50,7 +50,7 @@ pub struct SolverSettings {
 }
 
 /// The evolving state.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct FluidState {
     /// $u^n$ on the faces [m/s].
     pub velocity: [Field; 3],
@@ -149,7 +149,7 @@ impl Bdf2 {
 }
 
 /// What a step did.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct StepStats {
     pub dt: f64,
     pub pressure: SolveStats,
@@ -162,7 +162,7 @@ pub struct StepStats {
 }
 
 /// Wall time of the phases of one step [s].
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct PhaseSeconds {
     pub explicit: f64,
     pub viscous: f64,

@@ -1,7 +1,7 @@
 //! A scalar array on the padded grid (one ghost layer on each side), x fastest.
 
 /// Values on a padded 3-D array of `dims = [n_x + 2, n_y + 2, n_z + 2]`.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Field {
     pub data: Vec<f64>,
     pub dims: [usize; 3],

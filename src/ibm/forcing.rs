@@ -46,7 +46,7 @@ impl Default for IbmSettings {
 }
 
 /// One sphere as the immersed boundary sees it.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 struct Body {
     /// Index into `ImmersedSpheres::marker_sets`.
     markers: usize,
@@ -65,6 +65,10 @@ struct Body {
     inner: (Vector3<f64>, Vector3<f64>),
     inner_before: (Vector3<f64>, Vector3<f64>),
 }
+
+/// The evolving part of [`ImmersedSpheres`], as a checkpoint keeps it.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct ForcingState(Vec<Body>);
 
 /// The immersed spheres of a run and their marker forces.
 #[derive(Debug, Clone)]
@@ -183,6 +187,31 @@ impl ImmersedSpheres {
             .iter()
             .map(|b| b.film.iter().filter(|&&f| f).count())
             .sum()
+    }
+
+    /// What the forcing carries from step to step (marker forces, films, inner momenta), for a
+    /// checkpoint.
+    pub fn save(&self) -> ForcingState {
+        ForcingState(self.bodies.clone())
+    }
+
+    /// Takes back what [`Self::save`] saved; refused when it holds another number of spheres or
+    /// markers than these.
+    pub fn restore(&mut self, state: ForcingState) -> Result<(), String> {
+        let ForcingState(bodies) = state;
+        let fits = bodies.len() == self.bodies.len()
+            && bodies.iter().zip(&self.bodies).all(|(saved, body)| {
+                saved.markers == body.markers && saved.forces.len() == body.forces.len()
+            });
+        if !fits {
+            return Err(format!(
+                "the checkpoint's immersed spheres ({}) do not match the case's ({})",
+                bodies.len(),
+                self.bodies.len()
+            ));
+        }
+        self.bodies = bodies;
+        Ok(())
     }
 
     /// The hydrodynamic load on every sphere after a step of `dt` (see `particles::rigid_body`),

@@ -15,7 +15,7 @@ mod markers;
 mod stencil;
 
 pub use film::{FilmRule, Neighbour};
-pub use forcing::{IbmSettings, ImmersedSpheres};
+pub use forcing::{ForcingState, IbmSettings, ImmersedSpheres};
 pub use inner::{inner_momentum, solid_fraction};
 pub use kernel::{roma, weights};
 pub use markers::SphereMarkers;

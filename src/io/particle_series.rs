@@ -2,12 +2,12 @@
 
 use super::series::CsvRow;
 use crate::particles::{HydrodynamicLoad, Particle};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// The state of one sphere and the load on it. SI units; in a fluid run the load is the whole
 /// traction of the fluid on the surface, buoyancy included, in a DEM-only run the contact load;
 /// the torque is about the centre.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ParticleRow {
     pub step: u64,
     /// [s].

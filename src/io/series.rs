@@ -3,11 +3,11 @@
 //! mechanism writes any row type with a header ([`CsvRow`]), such as the per-particle series.
 
 use super::write_atomic;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
 /// One row of `timeseries.csv`. Units: SI; residuals in the solver's max-norm units.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SeriesRow {
     pub step: u64,
     /// Simulated time [s].
@@ -27,7 +27,7 @@ pub struct SeriesRow {
     /// Final max-norm residual of the pressure solve [Pa/m²].
     pub pressure_residual: f64,
     /// Whether the pressure solve reached its tolerance (1) or not (0).
-    #[serde(serialize_with = "as_flag")]
+    #[serde(serialize_with = "as_flag", deserialize_with = "from_flag")]
     pub pressure_converged: bool,
     /// The viscous solve: V-cycles of the three component solves together (Newtonian), or
     /// conjugate-gradient iterations of the coupled solve (each one V-cycle per component).
@@ -36,7 +36,7 @@ pub struct SeriesRow {
     /// (Newtonian), or the Jacobi-scaled max-norm residual of the coupled solve [m/s].
     pub viscous_residual: f64,
     /// Whether the viscous solve reached its tolerance (1) or not (0).
-    #[serde(serialize_with = "as_flag")]
+    #[serde(serialize_with = "as_flag", deserialize_with = "from_flag")]
     pub viscous_converged: bool,
     /// Volume where $|\tau| > \tau_y$ [m³].
     pub yielded_volume: f64,
@@ -62,9 +62,11 @@ impl CsvRow for SeriesRow {
     const HEADER: &'static [&'static str] = &HEADER;
 }
 
-/// The rows so far and where they go.
-#[derive(Debug, Clone)]
+/// The rows so far and where they go. A checkpoint keeps the rows; the file is the run
+/// folder's, set again when the run continues ([`TimeSeries::relocate`]).
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct TimeSeries<R = SeriesRow> {
+    #[serde(skip)]
     path: PathBuf,
     rows: Vec<R>,
 }
@@ -83,6 +85,11 @@ impl<R: CsvRow> TimeSeries<R> {
 
     pub fn rows(&self) -> &[R] {
         &self.rows
+    }
+
+    /// Writes to `path` from now on.
+    pub fn relocate(&mut self, path: PathBuf) {
+        self.path = path;
     }
 
     /// Writes every row to the CSV file atomically.
@@ -125,4 +132,14 @@ const HEADER: [&str; 19] = [
 
 fn as_flag<S: serde::Serializer>(value: &bool, serializer: S) -> Result<S::Ok, S::Error> {
     serializer.serialize_u8(u8::from(*value))
+}
+
+fn from_flag<'de, D: serde::Deserializer<'de>>(deserializer: D) -> Result<bool, D::Error> {
+    match u8::deserialize(deserializer)? {
+        0 => Ok(false),
+        1 => Ok(true),
+        other => Err(serde::de::Error::custom(format!(
+            "a flag is 0 or 1, not {other}"
+        ))),
+    }
 }

@@ -166,7 +166,7 @@ pub fn write_points(path: &Path, points: &[[f64; 3]], arrays: &[VtkArray]) -> st
 
 /// One file of a `.pvd` collection: its time, its part (0 fields, 1 particles) and its path
 /// relative to the collection.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PvdEntry {
     pub time: f64,
     pub part: usize,

@@ -16,7 +16,7 @@ use std::collections::VecDeque;
 pub const MIN_WINDOW_SAMPLES: usize = 10;
 
 /// The samples of one result over the last window.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
 pub struct SteadyWindow {
     samples: VecDeque<(f64, f64)>,
 }

@@ -15,7 +15,7 @@ pub use rigid_body::{advance, HydrodynamicLoad};
 use nalgebra::Vector3;
 
 /// How a sphere moves.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Motion {
     /// Under the hydrodynamic force and torque and gravity.
     Free,
@@ -43,7 +43,7 @@ impl Motion {
 }
 
 /// One rigid sphere.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Particle {
     /// $d$ [m].
     pub diameter: f64,

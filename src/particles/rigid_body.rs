@@ -24,7 +24,7 @@ use super::{Motion, Particle};
 use nalgebra::Vector3;
 
 /// The fluid's force [N] and torque about the centre [N m] on one sphere.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct HydrodynamicLoad {
     pub force: Vector3<f64>,
     pub torque: Vector3<f64>,

@@ -14,11 +14,13 @@
 //! [`RunError::Contact`]; with them, an overlap deeper than [`MAX_OVERLAP`] of a radius ends it
 //! with [`RunError::Overlap`].
 
+mod checkpoint;
 mod dem_only;
 mod snapshot;
 mod summary;
 mod terminal;
 
+pub use checkpoint::{read_checkpoint, write_checkpoint, Progress, ResumeError, CHECKPOINT_FILE};
 pub use dem_only::run_dem_case;
 pub use snapshot::{write_fields, Snapshots};
 pub use summary::summarise;
@@ -28,7 +30,7 @@ use crate::config::{Case, CaseError, StepControl, StopControl};
 use crate::dem::Overlap;
 use crate::fluid::{cfl_number, kinetic_energy, max_divergence, StepStats, YieldDiagnostics};
 use crate::grid::Field;
-use crate::io::{write_atomic, ParticleRow, SeriesRow, TimeSeries};
+use crate::io::{write_atomic, ParticleRow, SeriesRow};
 use crate::observe::{check_health, check_step, yielded_envelope, HealthFailure, HealthLimits};
 use crate::particles::{closest_approach, Approach};
 use crate::rheology::ViscosityLaw;
@@ -45,6 +47,8 @@ pub enum StopReason {
     Steady,
     /// The kind's result reached its terminal state.
     Terminal,
+    /// Checkpointed and paused as asked (`RunOptions`); continue with `--resume`.
+    Paused,
 }
 
 /// What a finished run reports.
@@ -62,6 +66,8 @@ pub struct RunReport {
 pub enum RunError {
     #[error(transparent)]
     Case(#[from] CaseError),
+    #[error("cannot resume: {0}")]
+    Resume(#[from] ResumeError),
     #[error("{0} already holds a run (case.toml); choose another --out, or pass --overwrite to replace it")]
     Exists(PathBuf),
     #[error("cannot write {path}: {source}")]
@@ -112,8 +118,9 @@ fn io_error(path: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
 const PROGRESS_SECONDS: f64 = 10.0;
 
 /// The files a run writes in its folder.
-const RUN_FILES: [&str; 6] = [
+const RUN_FILES: [&str; 7] = [
     "case.toml",
+    "checkpoint.bin",
     "summary.json",
     "timeseries.csv",
     "particles.csv",
@@ -159,27 +166,71 @@ fn begin(out: &Path, resolved: &str) -> Result<PathBuf, RunError> {
     Ok(case_path)
 }
 
-/// Runs `case` with its outputs in `out`. `progress` receives a line now and then.
+/// How a run is driven beyond its case; none of it changes the results.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunOptions {
+    /// Continue the run checkpointed in the output folder (its `case.toml` must be `case`).
+    pub resume: bool,
+    /// Wall time between checkpoints [s].
+    pub checkpoint_interval: f64,
+    /// Checkpoint and pause at the first health-checked step from this one on.
+    pub pause_at_step: Option<u64>,
+    /// Checkpoint and pause at the first health-checked step after this much wall time in
+    /// this invocation [s].
+    pub wall_limit: Option<f64>,
+}
+
+/// Wall time between checkpoints unless told [s].
+pub const DEFAULT_CHECKPOINT_INTERVAL: f64 = 600.0;
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        RunOptions {
+            resume: false,
+            checkpoint_interval: DEFAULT_CHECKPOINT_INTERVAL,
+            pause_at_step: None,
+            wall_limit: None,
+        }
+    }
+}
+
+/// Runs `case` with its outputs in `out`, or continues it there (`options.resume`).
+/// `progress` receives a line now and then.
 pub fn run_case(
     case: &Case,
     out: &Path,
+    options: &RunOptions,
     progress: &mut dyn FnMut(&str),
 ) -> Result<RunReport, RunError> {
     let started = Instant::now();
-    let case_path = begin(out, &case.to_toml())?;
+    let case_toml = case.to_toml();
+    let case_path = out.join("case.toml");
+    let (mut sim, mut run, wall_before) = if options.resume {
+        let resumed = read_checkpoint(case, out)?;
+        progress(&format!(
+            "resumed from {} at step {} (t = {:.6e} s)",
+            out.join(CHECKPOINT_FILE).display(),
+            resumed.sim.state.step,
+            resumed.sim.state.time
+        ));
+        (resumed.sim, resumed.progress, resumed.wall_seconds)
+    } else {
+        begin(out, &case_toml)?;
+        (Simulation::new(case), Progress::new(case, out), 0.0)
+    };
+    let wall_time = || wall_before + started.elapsed().as_secs_f64();
     let grid = case.grid.clone();
-    let mut sim = Simulation::new(case);
     let gravity = nalgebra::Vector3::from(case.gravity);
-    let mut snapshots = Snapshots::new(out);
     let series_path = out.join("timeseries.csv");
-    let mut series = TimeSeries::new(series_path.clone());
     let particle_path = out.join("particles.csv");
-    let mut particle_series: TimeSeries<ParticleRow> = TimeSeries::new(particle_path.clone());
+    let checkpoint_path = out.join(CHECKPOINT_FILE);
     let has_particles = !sim.particles.is_empty();
-    let flush = |series: &TimeSeries, particle_series: &TimeSeries<ParticleRow>| {
-        series.flush().map_err(io_error(&series_path))?;
+    let flush = |run: &Progress| {
+        run.series.flush().map_err(io_error(&series_path))?;
         if has_particles {
-            particle_series.flush().map_err(io_error(&particle_path))?;
+            run.particle_series
+                .flush()
+                .map_err(io_error(&particle_path))?;
         }
         Ok::<(), RunError>(())
     };
@@ -195,32 +246,28 @@ pub fn run_case(
             )
             .map_err(io_error(&fields_dir))
     };
-    snapshot(&mut snapshots, &sim)?;
+    if !options.resume {
+        snapshot(&mut run.snapshots, &sim)?;
+    }
     let limits = HealthLimits {
         max_cfl: case.health.max_cfl,
         max_divergence: case.health.max_divergence,
     };
+    // A checkpoint is taken at a health-checked step, so the resumed state is healthy.
     let mut last_good = LastGood {
         velocity: sim.state.velocity.clone(),
         pressure: sim.state.pressure.clone(),
-        step: 0,
+        step: sim.state.step,
     };
     let interval = case.output.fields_interval;
-    let mut next_snapshot = if interval > 0.0 {
-        interval
-    } else {
-        f64::INFINITY
-    };
     let mut observer = Observer {
         yield_fields: YieldDiagnostics::new(&grid),
         gravity,
         started,
+        wall_before,
     };
-    let mut warned_unconverged = false;
     let mut last_progress = Instant::now();
-    let mut monitor = case.kind.map(|kind| Monitor::new(case, kind));
-    let mut last_stats = StepStats::default();
-    let mut longest_step: f64 = 0.0;
+    let mut last_checkpoint = Instant::now();
 
     let reason = loop {
         let state = &sim.state;
@@ -248,12 +295,12 @@ pub fn run_case(
             dt = dt.min(t_end - state.time);
         }
         let stats = sim.step(dt).fluid;
-        last_stats = stats;
-        longest_step = longest_step.max(chosen_step);
+        run.last_stats = stats;
+        run.longest_step = run.longest_step.max(chosen_step);
         let state = &sim.state;
         let converged = stats.pressure.converged && stats.viscous.converged;
-        if !warned_unconverged && !converged {
-            warned_unconverged = true;
+        if !run.warned_unconverged && !converged {
+            run.warned_unconverged = true;
             progress(&format!(
                 "warning: a solve did not converge at step {} (pressure: {} V-cycles, residual {:.3e}; viscous: {} iterations, residual {:.3e}); see the *_converged columns of timeseries.csv",
                 state.step, stats.pressure.cycles, stats.pressure.final_residual, stats.viscous.cycles, stats.viscous.final_residual
@@ -269,7 +316,7 @@ pub fn run_case(
         let series_due = state.step % case.output.series_every == 0;
         if health_due {
             let healthy = check_health(&grid, &state.velocity, dt, &limits)
-                .and_then(|()| check_step(chosen_step, longest_step));
+                .and_then(|()| check_step(chosen_step, run.longest_step));
             if let Err(failure) = healthy {
                 let saved = fields_dir.join("last_good.vtr");
                 write_fields(
@@ -280,8 +327,8 @@ pub fn run_case(
                     &case.fluid.rheology,
                 )
                 .map_err(io_error(&saved))?;
-                observer.record(&sim, &stats, &mut series, &mut particle_series);
-                flush(&series, &particle_series)?;
+                observer.record(&sim, &stats, &mut run);
+                flush(&run)?;
                 return Err(RunError::Diverged {
                     step: state.step,
                     time: state.time,
@@ -296,9 +343,9 @@ pub fn run_case(
         }
         if let Some(overlap) = sim.deepest_overlap() {
             if overlap.fraction > MAX_OVERLAP {
-                observer.record(&sim, &stats, &mut series, &mut particle_series);
-                flush(&series, &particle_series)?;
-                snapshot(&mut snapshots, &sim)?;
+                observer.record(&sim, &stats, &mut run);
+                flush(&run)?;
+                snapshot(&mut run.snapshots, &sim)?;
                 return Err(RunError::Overlap {
                     step: sim.state.step,
                     time: sim.state.time,
@@ -311,9 +358,9 @@ pub fn run_case(
             .flatten();
         if let Some(approach) = approach {
             if approach.gap < grid.spacing[0] {
-                observer.record(&sim, &stats, &mut series, &mut particle_series);
-                flush(&series, &particle_series)?;
-                snapshot(&mut snapshots, &sim)?;
+                observer.record(&sim, &stats, &mut run);
+                flush(&run)?;
+                snapshot(&mut run.snapshots, &sim)?;
                 return Err(RunError::Contact {
                     step: sim.state.step,
                     time: sim.state.time,
@@ -322,20 +369,20 @@ pub fn run_case(
                 });
             }
         }
-        let terminal = monitor.as_mut().is_some_and(|m| m.observe(case, &sim));
+        let terminal = run.monitor.as_mut().is_some_and(|m| m.observe(case, &sim));
         let state = &sim.state;
         if series_due || steady || terminal {
-            observer.record(&sim, &stats, &mut series, &mut particle_series);
-            if series.rows().len() % 200 == 0 {
-                flush(&series, &particle_series)?;
+            observer.record(&sim, &stats, &mut run);
+            if run.series.rows().len() % 200 == 0 {
+                flush(&run)?;
             }
         }
-        let snapshot_due = state.time >= next_snapshot * (1.0 - 1e-12);
+        let snapshot_due = state.time >= run.next_snapshot * (1.0 - 1e-12);
         if snapshot_due {
-            snapshot(&mut snapshots, &sim)?;
-            flush(&series, &particle_series)?;
-            while next_snapshot <= sim.state.time * (1.0 + 1e-12) {
-                next_snapshot += interval;
+            snapshot(&mut run.snapshots, &sim)?;
+            flush(&run)?;
+            while run.next_snapshot <= sim.state.time * (1.0 + 1e-12) {
+                run.next_snapshot += interval;
             }
         }
         if snapshot_due || last_progress.elapsed().as_secs_f64() >= PROGRESS_SECONDS {
@@ -354,24 +401,57 @@ pub fn run_case(
         if steady {
             break StopReason::Steady;
         }
+        let pause = health_due
+            && (options.pause_at_step.is_some_and(|n| sim.state.step >= n)
+                || options
+                    .wall_limit
+                    .is_some_and(|limit| started.elapsed().as_secs_f64() >= limit));
+        if pause
+            || (health_due
+                && last_checkpoint.elapsed().as_secs_f64() >= options.checkpoint_interval)
+        {
+            flush(&run)?;
+            let clock = Instant::now();
+            let bytes = write_checkpoint(out, &case_toml, &sim, &run, wall_time())
+                .map_err(io_error(&checkpoint_path))?;
+            progress(&format!(
+                "checkpoint at step {} ({:.1} MB in {:.2} s)",
+                sim.state.step,
+                bytes as f64 / 1e6,
+                clock.elapsed().as_secs_f64()
+            ));
+            last_checkpoint = Instant::now();
+            if pause {
+                break StopReason::Paused;
+            }
+        }
     };
-    if series.rows().last().map(|r| r.step) != Some(sim.state.step) {
-        observer.record(&sim, &last_stats, &mut series, &mut particle_series);
+    if reason != StopReason::Paused {
+        if run.series.rows().last().map(|r| r.step) != Some(sim.state.step) {
+            let last_stats = run.last_stats;
+            observer.record(&sim, &last_stats, &mut run);
+        }
+        snapshot(&mut run.snapshots, &sim)?;
     }
-    snapshot(&mut snapshots, &sim)?;
-    flush(&series, &particle_series)?;
+    flush(&run)?;
     let report = RunReport {
         steps: sim.state.step,
         time: sim.state.time,
-        wall_time: started.elapsed().as_secs_f64(),
+        wall_time: wall_time(),
         reason,
-        last: series.rows().last().copied(),
+        last: run.series.rows().last().copied(),
         out: out.to_path_buf(),
     };
+    if reason == StopReason::Paused {
+        return Ok(report);
+    }
     let envelope = report.last.map(|r| (r.envelope_along, r.envelope_across));
-    let terminal = monitor.map(|m| m.terminal(case));
+    let terminal = run.monitor.map(|m| m.terminal(case));
     write_summary(out, &summarise(case, &report, terminal, envelope))?;
-    Ok(report)
+    match std::fs::remove_file(&checkpoint_path) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(io_error(&checkpoint_path)(e)),
+        _ => Ok(report),
+    }
 }
 
 /// Writes `summary.json` into the run folder `out`.
@@ -386,19 +466,16 @@ struct Observer {
     yield_fields: YieldDiagnostics,
     gravity: nalgebra::Vector3<f64>,
     started: Instant,
+    /// Wall time of the run before this invocation [s].
+    wall_before: f64,
 }
 
 impl Observer {
-    /// Appends a row to `series` and one per sphere to `particles`.
-    fn record(
-        &mut self,
-        sim: &Simulation,
-        stats: &StepStats,
-        series: &mut TimeSeries,
-        particles: &mut TimeSeries<ParticleRow>,
-    ) {
+    /// Appends a row to the time series of `run` and one per sphere to its particle series.
+    fn record(&mut self, sim: &Simulation, stats: &StepStats, run: &mut Progress) {
         let state = &sim.state;
-        let mut row = row(sim, stats, self.started, &mut self.yield_fields);
+        let wall_time = self.wall_before + self.started.elapsed().as_secs_f64();
+        let mut row = row(sim, stats, wall_time, &mut self.yield_fields);
         if let Some(first) = sim.particles.first() {
             if sim.solver.properties.rheology.yield_stress() > 0.0 {
                 let extent =
@@ -406,9 +483,10 @@ impl Observer {
                 (row.envelope_along, row.envelope_across) = extent.unwrap_or((0.0, 0.0));
             }
         }
-        series.push(row);
+        run.series.push(row);
         for (i, (p, load)) in sim.particles.iter().zip(&sim.loads).enumerate() {
-            particles.push(ParticleRow::of(state.step, state.time, i, p, load));
+            run.particle_series
+                .push(ParticleRow::of(state.step, state.time, i, p, load));
         }
     }
 }
@@ -416,7 +494,7 @@ impl Observer {
 fn row(
     sim: &Simulation,
     stats: &StepStats,
-    started: Instant,
+    wall_time: f64,
     yield_fields: &mut YieldDiagnostics,
 ) -> SeriesRow {
     let (solver, state) = (&sim.solver, &sim.state);
@@ -442,6 +520,6 @@ fn row(
         max_viscosity: summary.max_viscosity,
         envelope_along: f64::NAN,
         envelope_across: f64::NAN,
-        wall_time: started.elapsed().as_secs_f64(),
+        wall_time,
     }
 }

@@ -14,8 +14,11 @@ use std::path::{Path, PathBuf};
 
 /// The snapshots of one run: `fields/step_NNNNNNNN.vtr` (and `fields/particles_NNNNNNNN.vtp`
 /// when there are particles), indexed by `fields.pvd`.
-#[derive(Debug, Clone)]
+/// A checkpoint keeps the index; the folder is the run's, set again when the run continues
+/// ([`Snapshots::relocate`]).
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Snapshots {
+    #[serde(skip)]
     folder: PathBuf,
     entries: Vec<PvdEntry>,
     last_step: Option<u64>,
@@ -28,6 +31,11 @@ impl Snapshots {
             entries: Vec::new(),
             last_step: None,
         }
+    }
+
+    /// Writes into the run folder `folder` from now on.
+    pub fn relocate(&mut self, folder: &Path) {
+        self.folder = folder.to_path_buf();
     }
 
     /// Writes the state's fields and particles and rewrites the index, unless this step is

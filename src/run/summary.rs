@@ -114,6 +114,7 @@ impl StopReason {
             StopReason::Steps => "steps",
             StopReason::Steady => "steady",
             StopReason::Terminal => "terminal",
+            StopReason::Paused => "paused",
         }
     }
 }

@@ -44,7 +44,7 @@ pub struct Terminal {
 }
 
 /// Watches the result of a run of a kind, step by step.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Monitor {
     kind: Kind,
     window: SteadyWindow,

@@ -87,7 +87,7 @@ impl Default for MultigridSettings {
 }
 
 /// What one solve did.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct SolveStats {
     /// V-cycles performed.
     pub cycles: usize,

@@ -1,8 +1,9 @@
 //! Case kinds end to end: dimensionless inputs resolve into a full case that reads back the
 //! same, the kinds' rules refuse what they cannot run, and the physics of the terminal state:
 //! a Newtonian settling column has the drag of the same sphere towed at its Reynolds number,
-//! and a Bingham sphere well above the critical yield number (Beris et al. 1985, JFM 158, 219:
-//! Y_c = 0.048, `../shared/reference/VALIDATION.md` §4) is reported arrested.
+//! a Bingham sphere well above the critical yield number (Beris et al. 1985, JFM 158, 219:
+//! Y_c = 0.048, `../shared/reference/VALIDATION.md` §4) is reported arrested, and a suspension
+//! settles hindered (Richardson & Zaki 1954, §7).
 
 mod common;
 
@@ -16,6 +17,9 @@ fn column(galileo: f64, yield_number: f64) -> String {
         "kind = \"settling-column\"\n[settling]\ndensity_ratio = 2.0\ngalileo = {galileo}\nyield_number = {yield_number}\nwidth = 4\nheight = 8\n[output]\nseries_every = 10\n"
     )
 }
+
+/// A Newtonian suspension at φ = 0.1 in a 4 d cube (12 spheres).
+const SUSPENSION: &str = "kind = \"suspension\"\n[suspension]\ndensity_ratio = 2.0\ngalileo = 10.0\nvolume_fraction = 0.1\nwidth = 4\n[terminal]\ntransient = 1.0\nwindow = 2.0\nbatches = 4\n[output]\nseries_every = 10\n";
 
 fn towed(reynolds: f64) -> String {
     format!("kind = \"towed\"\n[towed]\nreynolds = {reynolds}\nlength = 8\nwidth = 4\n[output]\nseries_every = 10\n")
@@ -124,6 +128,47 @@ fn kinds_refuse_what_they_cannot_run() {
             format!("{}[terminal]\ntolerance = 1e-3\n", common::SMALL_CAVITY),
             "terminal must come with a kind",
         ),
+        (
+            "a suspension's statistics for a single sphere",
+            format!("{base}[terminal]\ntransient = 5.0\n"),
+            "terminal.transient must be given only with kind = \"suspension\"",
+        ),
+        (
+            "a suspension without its volume fraction",
+            SUSPENSION.replace("volume_fraction = 0.1\n", ""),
+            "suspension.volume_fraction is required",
+        ),
+        (
+            "a suspension too dilute for two spheres",
+            SUSPENSION.replace("volume_fraction = 0.1", "volume_fraction = 0.005"),
+            "suspension.volume_fraction must give two or more spheres in the box",
+        ),
+        (
+            "a small share without a second size",
+            SUSPENSION.replace("width = 4", "width = 4\nsmall_share = 0.5"),
+            "suspension.small_share must come with a size_ratio below 1",
+        ),
+        (
+            "a second size without its share",
+            SUSPENSION.replace("width = 4", "width = 4\nsize_ratio = 0.5"),
+            "suspension.small_share is required",
+        ),
+        (
+            "small spheres below the resolution",
+            SUSPENSION.replace("width = 4", "width = 4\nsize_ratio = 0.5\nsmall_share = 0.5"),
+            "suspension.size_ratio × suspension.cells_per_diameter must be ≥ 8",
+        ),
+        (
+            "a suspension without contacts",
+            Input::from_toml(SUSPENSION, "suspension")
+                .unwrap()
+                .to_toml()
+                .split("[contacts]")
+                .next()
+                .unwrap()
+                .replace("material = \"particle\"\n", ""),
+            "contacts must be given (the spheres of a suspension collide) for kind = \"suspension\"",
+        ),
     ] {
         rejected_with(dir.path(), "bad", &text, what, expected);
     }
@@ -230,4 +275,44 @@ fn a_sphere_whose_coupling_blows_up_stops_with_a_diagnostic_when_its_step_collap
     assert_eq!(out.status.code(), Some(1), "{stderr}");
     assert!(stderr.contains("the time step collapsed"), "{stderr}");
     assert!(dir.path().join("unstable/fields/last_good.vtr").exists());
+}
+
+/// A Newtonian suspension at φ = 0.1 in a 4 d cube (12 spheres): its statistics end the run,
+/// and it settles slower than Richardson & Zaki allow in any regime, (1 − φ)^2.39 times the
+/// unbounded sphere's terminal velocity at the same Ga (Clift–Grace–Weber).
+#[test]
+fn a_suspension_settles_hindered_and_reports_its_velocity_with_a_standard_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = run_summary(dir.path(), "suspension", SUSPENSION, "2");
+    assert_eq!(s["status"], "steady", "{s}");
+    let case = settle::config::Case::load(&dir.path().join("suspension/case.toml")).unwrap();
+    assert_eq!(case.particles.len(), 12);
+    let phi = s["inputs"]["volume_fraction"].as_f64().unwrap();
+    assert!((phi - 12.0 * case.particles[0].volume() / 0.04f64.powi(3)).abs() < 1e-12);
+
+    let u = s["outputs"]["velocity"].as_f64().unwrap();
+    let stderr = s["outputs"]["velocity_stderr"].as_f64().unwrap();
+    assert!(stderr > 0.0 && stderr < 0.2 * u, "U = {u} ± {stderr}");
+    // The unbounded sphere at Ga 10: C_d(Re) Re² = (4/3) Ga², Re = U d/ν, u_g = Ga ν/d.
+    let (ga, nu, d) = (
+        10.0,
+        case.fluid.rheology.constant_viscosity().unwrap() / 1000.0,
+        0.01,
+    );
+    let (mut low, mut high) = (1e-3, 100.0);
+    for _ in 0..60 {
+        let re = 0.5 * (low + high);
+        if settle::verify::clift_grace_weber(re) * re * re < 4.0 / 3.0 * ga * ga {
+            low = re;
+        } else {
+            high = re;
+        }
+    }
+    let u_t = low * nu / d;
+    let bound = (1.0 - phi).powf(2.39);
+    assert!(
+        u > 0.0 && u < bound * u_t,
+        "U/U_t = {} against (1 − φ)^2.39 = {bound}",
+        u / u_t
+    );
 }

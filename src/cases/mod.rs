@@ -5,6 +5,7 @@
 //! | `settling-box` | one free sphere released in a closed box (ten Cate et al. 2002) | none yet: given dimensionally |
 //! | `settling-column` | one free sphere in a triply periodic column, the mean pressure gradient balancing the mixture weight | `[settling]`: $\rho_p/\rho_f$, Ga, Y, n, $d/\Delta x$ |
 //! | `towed` | one sphere held in a triply periodic box through which the fluid is driven at the mean velocity $U$ (drag at a chosen Re and Bi) | `[towed]`: Re, Bi, n, $d/\Delta x$ |
+//! | `suspension` | free spheres (one size or two) at volume fraction $\phi$ in a triply periodic cube, with contacts and the mixture-weight balance | `[suspension]`: $\rho_p/\rho_f$, Ga, Y, n, $\phi$, $d/\Delta x$ |
 //!
 //! A kind's dimensionless table is resolved against reference scales ($d$, $\rho_f$, $g$ or $U$)
 //! into ordinary case keys before validation (`expand`); a key the table sets may not also be
@@ -15,10 +16,12 @@
 mod regularisation;
 mod rules;
 mod settling_column;
+mod suspension;
 mod towed;
 
 pub use rules::check;
 pub use settling_column::{mixture_body_force, SETTLING_TABLE};
+pub use suspension::SUSPENSION_TABLE;
 pub use towed::TOWED_TABLE;
 
 use crate::config::{CaseError, MIN_CELLS_PER_DIAMETER};
@@ -29,16 +32,19 @@ pub enum Kind {
     SettlingBox,
     SettlingColumn,
     Towed,
+    Suspension,
 }
 
 impl Kind {
-    pub const NAMES: &'static str = "\"settling-box\", \"settling-column\", \"towed\"";
+    pub const NAMES: &'static str =
+        "\"settling-box\", \"settling-column\", \"towed\", \"suspension\"";
 
     pub fn parse(name: &str) -> Option<Kind> {
         match name {
             "settling-box" => Some(Kind::SettlingBox),
             "settling-column" => Some(Kind::SettlingColumn),
             "towed" => Some(Kind::Towed),
+            "suspension" => Some(Kind::Suspension),
             _ => None,
         }
     }
@@ -48,12 +54,16 @@ impl Kind {
             Kind::SettlingBox => "settling-box",
             Kind::SettlingColumn => "settling-column",
             Kind::Towed => "towed",
+            Kind::Suspension => "suspension",
         }
     }
 
-    /// Whether the sphere moves freely under gravity (its terminal velocity is the result).
+    /// Whether the spheres move freely under gravity (their settling velocity is the result).
     pub fn is_settling(&self) -> bool {
-        matches!(self, Kind::SettlingBox | Kind::SettlingColumn)
+        matches!(
+            self,
+            Kind::SettlingBox | Kind::SettlingColumn | Kind::Suspension
+        )
     }
 }
 
@@ -81,6 +91,7 @@ pub fn expand(table: &mut toml::Table, file: &str) -> Result<(), CaseError> {
     for (name, owner) in [
         (SETTLING_TABLE, Kind::SettlingColumn),
         (TOWED_TABLE, Kind::Towed),
+        (SUSPENSION_TABLE, Kind::Suspension),
     ] {
         let Some(inputs) = table.remove(name) else {
             continue;
@@ -95,6 +106,7 @@ pub fn expand(table: &mut toml::Table, file: &str) -> Result<(), CaseError> {
         }
         let generated = match owner {
             Kind::SettlingColumn => settling_column::generate(inputs, file)?,
+            Kind::Suspension => suspension::generate(inputs, file)?,
             _ => towed::generate(inputs, file)?,
         };
         merge(table, generated, name, "", file)?;

@@ -21,21 +21,29 @@ pub fn check(kind: Kind, case: &Case, file: &str) -> Result<(), CaseError> {
         Kind::Towed => Motion::Fixed,
         _ => Motion::Free,
     };
-    if case.particles.len() != 1 || case.particles[0].motion != wanted {
+    let (count_rule, count_fits) = match kind {
+        Kind::Suspension => ("be two or more spheres, all", case.particles.len() >= 2),
+        _ => ("be one sphere", case.particles.len() == 1),
+    };
+    if !count_fits || case.particles.iter().any(|p| p.motion != wanted) {
         return Err(fail(
             "particles",
-            kind_rule(&format!(
-                "be one sphere with motion = \"{}\"",
-                wanted.name()
-            )),
+            kind_rule(&format!("{count_rule} with motion = \"{}\"", wanted.name())),
             format!(
                 "{} sphere(s){}",
                 case.particles.len(),
-                case.particles.first().map_or(String::new(), |p| format!(
-                    ", the first {}",
-                    p.motion.name()
-                ))
+                case.particles
+                    .iter()
+                    .find(|p| p.motion != wanted)
+                    .map_or(String::new(), |p| format!(", one {}", p.motion.name()))
             ),
+        ));
+    }
+    if kind == Kind::Suspension && case.contacts.is_none() {
+        return Err(fail(
+            "contacts",
+            kind_rule("be given (the spheres of a suspension collide)"),
+            "none".into(),
         ));
     }
     let g = case.gravity;
@@ -58,7 +66,7 @@ pub fn check(kind: Kind, case: &Case, file: &str) -> Result<(), CaseError> {
                 ));
             }
         }
-        Kind::SettlingBox | Kind::SettlingColumn if !has_gravity => {
+        Kind::SettlingBox | Kind::SettlingColumn | Kind::Suspension if !has_gravity => {
             return Err(fail(
                 "fluid.gravity",
                 kind_rule("be non-zero"),
@@ -74,7 +82,7 @@ pub fn check(kind: Kind, case: &Case, file: &str) -> Result<(), CaseError> {
                 ));
             }
         }
-        Kind::SettlingColumn => {
+        Kind::SettlingColumn | Kind::Suspension => {
             if !(0..3).all(|a| case.grid.is_periodic(a)) {
                 return Err(fail(
                     "boundary",
@@ -82,12 +90,15 @@ pub fn check(kind: Kind, case: &Case, file: &str) -> Result<(), CaseError> {
                     "another boundary".into(),
                 ));
             }
-            let p = &case.particles[0];
+            let excess_mass: f64 = case
+                .particles
+                .iter()
+                .map(|p| p.volume() * (p.density - case.fluid.density))
+                .sum();
             let expected = mixture_body_force(
                 g,
                 case.fluid.density,
-                p.density,
-                p.volume(),
+                excess_mass,
                 case.size.iter().product(),
             );
             let scale = g.iter().map(|x| x.abs()).fold(0.0, f64::max);

@@ -39,46 +39,56 @@ pub const SETTLING_TABLE: &str = "settling";
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct Inputs {
-    density_ratio: Option<f64>,
-    galileo: Option<f64>,
-    #[serde(default)]
-    yield_number: f64,
-    flow_index: Option<f64>,
+    #[serde(flatten)]
+    groups: GroupInputs,
     cells_per_diameter: Option<f64>,
     width: Option<f64>,
     height: Option<f64>,
     duration: Option<f64>,
     steps_per_relaxation: Option<f64>,
+}
+
+/// The inputs every settling case shares, one sphere or many: its groups, regularisation and
+/// reference scales.
+#[derive(Debug, Clone, Deserialize)]
+pub(super) struct GroupInputs {
+    density_ratio: Option<f64>,
+    galileo: Option<f64>,
+    #[serde(default)]
+    yield_number: f64,
+    flow_index: Option<f64>,
     diameter: Option<f64>,
     fluid_density: Option<f64>,
     gravity: Option<f64>,
-    #[serde(flatten)]
-    regularisation: RegularisationInputs,
+    // Not a flattened `RegularisationInputs`: serde cannot refuse unknown keys through two
+    // levels of flattening.
+    regularisation: Option<String>,
+    regularisation_number: Option<f64>,
 }
 
-/// Default column width and height [d].
-pub const DEFAULT_WIDTH: f64 = 8.0;
-pub const DEFAULT_HEIGHT: f64 = 32.0;
-/// Default longest run [d/u_g].
-pub const DEFAULT_DURATION: f64 = 200.0;
-
-/// The body force [m/s²] on the fluid of a periodic box of `volume` holding spheres of total
-/// volume `solid` and density `particle_density` that balances the mixture weight.
-pub fn mixture_body_force(
-    gravity: [f64; 3],
-    fluid_density: f64,
-    particle_density: f64,
-    solid: f64,
-    volume: f64,
-) -> [f64; 3] {
-    let mixture = fluid_density + solid / volume * (particle_density - fluid_density);
-    gravity.map(|g| -g * mixture / fluid_density)
+/// A settling case's scales and fluid, resolved from its [`GroupInputs`].
+pub(super) struct Settling {
+    /// $d$ [m].
+    pub diameter: f64,
+    pub fluid_density: f64,
+    pub particle_density: f64,
+    /// $|\mathbf g|$ [m/s²] (along $-z$).
+    pub gravity: f64,
+    /// $u_g$ [m/s].
+    pub velocity_scale: f64,
+    /// $\mu_c = K (u_g/d)^{n-1}$ [Pa s].
+    pub reference_viscosity: f64,
+    /// The `[fluid]` table without gravity and body force.
+    pub fluid: toml::Table,
 }
 
-/// The case keys of a `[settling]` table.
-pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseError> {
-    let key = |name: &str| format!("{SETTLING_TABLE}.{name}");
-    let inputs: Inputs = read_inputs(inputs, SETTLING_TABLE, file)?;
+/// Resolves the groups of a settling case given in the table `table_name`.
+pub(super) fn resolve_groups(
+    inputs: &GroupInputs,
+    table_name: &str,
+    file: &str,
+) -> Result<Settling, CaseError> {
+    let key = |name: &str| format!("{table_name}.{name}");
     let required = |value: Option<f64>, name: &str, hint: &str| {
         value.ok_or_else(|| CaseError::Missing {
             file: file.into(),
@@ -109,7 +119,73 @@ pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseErr
         file,
     )?;
     let y = non_negative(&key("yield_number"), inputs.yield_number, file)?;
-    let n = positive_or(SETTLING_TABLE, "flow_index", inputs.flow_index, 1.0, file)?;
+    let n = positive_or(table_name, "flow_index", inputs.flow_index, 1.0, file)?;
+    let d = positive_or(
+        table_name,
+        "diameter",
+        inputs.diameter,
+        DEFAULT_DIAMETER,
+        file,
+    )?;
+    let rho_f = positive_or(
+        table_name,
+        "fluid_density",
+        inputs.fluid_density,
+        DEFAULT_FLUID_DENSITY,
+        file,
+    )?;
+    let g = positive_or(table_name, "gravity", inputs.gravity, 9.81, file)?;
+    let rho_p = ratio * rho_f;
+    let u_g = ((ratio - 1.0).abs() * g * d).sqrt();
+    let fluid = Fluid {
+        density: rho_f,
+        yield_stress: y * (rho_p - rho_f).abs() * g * d,
+        consistency: rho_f * u_g.powf(2.0 - n) * d.powf(n) / galileo,
+        flow_index: n,
+        shear_rate: u_g / d,
+    };
+    Ok(Settling {
+        diameter: d,
+        fluid_density: rho_f,
+        particle_density: rho_p,
+        gravity: g,
+        velocity_scale: u_g,
+        reference_viscosity: fluid.consistency * fluid.shear_rate.powf(n - 1.0),
+        fluid: fluid.table(
+            &RegularisationInputs {
+                regularisation: inputs.regularisation.clone(),
+                regularisation_number: inputs.regularisation_number,
+            },
+            table_name,
+            file,
+        )?,
+    })
+}
+
+/// Default column width and height [d].
+pub const DEFAULT_WIDTH: f64 = 8.0;
+pub const DEFAULT_HEIGHT: f64 = 32.0;
+/// Default longest run [d/u_g].
+pub const DEFAULT_DURATION: f64 = 200.0;
+
+/// The body force [m/s²] on the fluid of a periodic box of `volume` that balances the mixture
+/// weight, the spheres in it weighing `excess_mass` $= \sum_p V_p(\rho_p - \rho_f)$ [kg]
+/// more than the fluid they displace: $\rho_m = \rho_f + \sum_p V_p(\rho_p - \rho_f)/V$.
+pub fn mixture_body_force(
+    gravity: [f64; 3],
+    fluid_density: f64,
+    excess_mass: f64,
+    volume: f64,
+) -> [f64; 3] {
+    let mixture = fluid_density + excess_mass / volume;
+    gravity.map(|g| -g * mixture / fluid_density)
+}
+
+/// The case keys of a `[settling]` table.
+pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseError> {
+    let key = |name: &str| format!("{SETTLING_TABLE}.{name}");
+    let inputs: Inputs = read_inputs(inputs, SETTLING_TABLE, file)?;
+    let settling = resolve_groups(&inputs.groups, SETTLING_TABLE, file)?;
     let per_d = resolution(inputs.cells_per_diameter, SETTLING_TABLE, file)?;
     let width = positive_or(SETTLING_TABLE, "width", inputs.width, DEFAULT_WIDTH, file)?;
     let height = positive_or(
@@ -126,41 +202,23 @@ pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseErr
         DEFAULT_DURATION,
         file,
     )?;
-    let d = positive_or(
-        SETTLING_TABLE,
-        "diameter",
-        inputs.diameter,
-        DEFAULT_DIAMETER,
-        file,
-    )?;
-    let rho_f = positive_or(
-        SETTLING_TABLE,
-        "fluid_density",
-        inputs.fluid_density,
-        DEFAULT_FLUID_DENSITY,
-        file,
-    )?;
-    let g = positive_or(SETTLING_TABLE, "gravity", inputs.gravity, 9.81, file)?;
     let cells_per_diameter = key("cells_per_diameter");
     let across = periodic_cells(&key("width"), width, per_d, &cells_per_diameter, file)?;
     let along = periodic_cells(&key("height"), height, per_d, &cells_per_diameter, file)?;
 
-    let rho_p = ratio * rho_f;
-    let u_g = ((ratio - 1.0).abs() * g * d).sqrt();
-    let fluid = Fluid {
-        density: rho_f,
-        yield_stress: y * (rho_p - rho_f).abs() * g * d,
-        consistency: rho_f * u_g.powf(2.0 - n) * d.powf(n) / galileo,
-        flow_index: n,
-        shear_rate: u_g / d,
-    };
-    let reference_viscosity = fluid.consistency * fluid.shear_rate.powf(n - 1.0);
-    let mut fluid_table = fluid.table(&inputs.regularisation, SETTLING_TABLE, file)?;
+    let Settling {
+        diameter: d,
+        fluid_density: rho_f,
+        particle_density: rho_p,
+        gravity: g,
+        velocity_scale: u_g,
+        reference_viscosity,
+        fluid: mut fluid_table,
+    } = settling;
     let size = [width * d, width * d, height * d];
     let gravity = [0.0, 0.0, -g];
-    let sphere_volume = PI * d.powi(3) / 6.0;
-    let body_force =
-        mixture_body_force(gravity, rho_f, rho_p, sphere_volume, size.iter().product());
+    let excess_mass = (rho_p - rho_f) * PI * d.powi(3) / 6.0;
+    let body_force = mixture_body_force(gravity, rho_f, excess_mass, size.iter().product());
     fluid_table.insert("gravity".into(), float3(gravity));
     fluid_table.insert("body_force".into(), float3(body_force));
 

@@ -53,6 +53,11 @@ pub struct TerminalControl {
     /// A steady settling sphere slower than this many times the Stokes velocity at the
     /// regularisation's plateau viscosity is reported arrested [-].
     pub arrest_ratio: f64,
+    /// A suspension: the diameters settled relative to the fluid before its statistics start
+    /// [-] (its `window` is the diameters settled over which they are taken).
+    pub transient: f64,
+    /// A suspension: the batches of its batch-means standard error.
+    pub batches: usize,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -139,10 +144,15 @@ impl Case {
         };
         RawCase {
             kind: self.kind.map(|k| k.name().to_string()),
-            terminal: self.kind.map(|_| RawTerminal {
-                tolerance: Some(self.terminal.tolerance),
-                window: Some(self.terminal.window),
-                arrest_ratio: Some(self.terminal.arrest_ratio),
+            terminal: self.kind.map(|kind| {
+                let suspension = kind == Kind::Suspension;
+                RawTerminal {
+                    tolerance: Some(self.terminal.tolerance),
+                    window: Some(self.terminal.window),
+                    arrest_ratio: Some(self.terminal.arrest_ratio),
+                    transient: suspension.then_some(self.terminal.transient),
+                    batches: suspension.then_some(self.terminal.batches as i64),
+                }
             }),
             domain: Some(RawDomain {
                 size: Some(self.size),

@@ -17,6 +17,7 @@ mod raw;
 mod rheology;
 mod stream;
 mod terminal;
+pub use terminal::DEFAULT_SETTLING_WINDOW;
 mod validate;
 
 pub use case::{

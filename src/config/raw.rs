@@ -34,6 +34,8 @@ pub struct RawTerminal {
     pub tolerance: Option<f64>,
     pub window: Option<f64>,
     pub arrest_ratio: Option<f64>,
+    pub transient: Option<f64>,
+    pub batches: Option<i64>,
 }
 
 #[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]

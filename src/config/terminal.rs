@@ -1,6 +1,7 @@
 //! The `[terminal]` table: how a run of a kind decides it has reached its terminal state.
 //! Rules: only with a `kind`; `tolerance` in (0, 1) (default 10⁻³), `window` > 0 (default 20
-//! for settling, 5 for towed), `arrest_ratio` ≥ 1 (default 10).
+//! for settling, 5 for towed, 40 for a suspension), `arrest_ratio` ≥ 1 (default 10); a
+//! suspension's `transient` > 0 (default 10) and `batches` ≥ 2 (default 10), for it alone.
 
 use super::case::TerminalControl;
 use super::raw::RawTerminal;
@@ -13,6 +14,10 @@ pub const DEFAULT_TOLERANCE: f64 = 1e-3;
 pub const DEFAULT_SETTLING_WINDOW: f64 = 20.0;
 pub const DEFAULT_TOWED_WINDOW: f64 = 5.0;
 pub const DEFAULT_ARREST_RATIO: f64 = 10.0;
+/// A suspension's defaults: diameters settled in its window and before it, and its batches.
+pub const DEFAULT_SUSPENSION_WINDOW: f64 = 40.0;
+pub const DEFAULT_TRANSIENT: f64 = 10.0;
+pub const DEFAULT_BATCHES: usize = 10;
 
 pub(super) fn terminal(
     ck: &Checker,
@@ -21,12 +26,15 @@ pub(super) fn terminal(
 ) -> Result<TerminalControl, CaseError> {
     let default_window = match kind {
         Some(Kind::Towed) => DEFAULT_TOWED_WINDOW,
+        Some(Kind::Suspension) => DEFAULT_SUSPENSION_WINDOW,
         _ => DEFAULT_SETTLING_WINDOW,
     };
     let defaults = TerminalControl {
         tolerance: DEFAULT_TOLERANCE,
         window: default_window,
         arrest_ratio: DEFAULT_ARREST_RATIO,
+        transient: DEFAULT_TRANSIENT,
+        batches: DEFAULT_BATCHES,
     };
     let Some(raw) = raw else {
         return Ok(defaults);
@@ -47,9 +55,33 @@ pub(super) fn terminal(
     if !(arrest_ratio.is_finite() && arrest_ratio >= 1.0) {
         return Err(ck.invalid("terminal.arrest_ratio", "be ≥ 1", arrest_ratio));
     }
+    if kind != Some(Kind::Suspension) {
+        let given = [
+            ("transient", raw.transient.is_some()),
+            ("batches", raw.batches.is_some()),
+        ];
+        if let Some((name, _)) = given.iter().find(|(_, given)| *given) {
+            return Err(ck.invalid(
+                &format!("terminal.{name}"),
+                "be given only with kind = \"suspension\"",
+                "a value",
+            ));
+        }
+    }
+    let transient = ck.positive(
+        "terminal.transient",
+        raw.transient.unwrap_or(defaults.transient),
+    )?;
+    let batches = ck.count(
+        "terminal.batches",
+        raw.batches.unwrap_or(defaults.batches as i64),
+        2,
+    )? as usize;
     Ok(TerminalControl {
         tolerance,
         window,
         arrest_ratio,
+        transient,
+        batches,
     })
 }

@@ -9,7 +9,7 @@ mod placement;
 mod rigid_body;
 
 pub use gaps::{closest_approach, minimum_image, Approach, Between};
-pub use placement::{place_random, PlacementError, Species};
+pub use placement::{place_random, species_counts, PlacementError, Species};
 pub use rigid_body::{advance, HydrodynamicLoad};
 
 use nalgebra::Vector3;

@@ -41,6 +41,18 @@ pub struct PlacementError {
     pub species: usize,
 }
 
+/// $N_s = \mathrm{round}(w_s \phi V / V_{p,s})$: the spheres of each of `species` at
+/// `volume_fraction` in a domain of `volume` [m³].
+pub fn species_counts(species: &[Species], volume_fraction: f64, volume: f64) -> Vec<usize> {
+    species
+        .iter()
+        .map(|s| {
+            let sphere = std::f64::consts::PI * s.diameter.powi(3) / 6.0;
+            (s.share * volume_fraction * volume / sphere).round() as usize
+        })
+        .collect()
+}
+
 /// Places the population of `species` in `grid`'s domain at `volume_fraction`.
 pub fn place_random(
     grid: &Grid,
@@ -52,13 +64,7 @@ pub fn place_random(
     let domain: f64 = (0..3)
         .map(|a| grid.cells[a] as f64 * grid.spacing[a])
         .product();
-    let counts: Vec<usize> = species
-        .iter()
-        .map(|s| {
-            let volume = std::f64::consts::PI * s.diameter.powi(3) / 6.0;
-            (s.share * volume_fraction * domain / volume).round() as usize
-        })
-        .collect();
+    let counts = species_counts(species, volume_fraction, domain);
     let wanted = counts.iter().sum();
     let mut order: Vec<usize> = (0..species.len()).collect();
     order.sort_by(|&a, &b| species[b].diameter.total_cmp(&species[a].diameter));

@@ -17,7 +17,12 @@ pub fn summarise(
     terminal: Option<Terminal>,
     envelope: Option<(f64, f64)>,
 ) -> Summary {
-    let first = case.particles.first();
+    // The sphere the groups are of: the largest (the first of them), the only one of a
+    // single-sphere case.
+    let first = case
+        .particles
+        .iter()
+        .reduce(|a, b| if b.diameter > a.diameter { b } else { a });
     let law = flow_law(&case.fluid.rheology);
     let (regularisation, parameter) = match &case.fluid.rheology {
         Rheology::HerschelBulkley(hb) => (
@@ -67,8 +72,9 @@ pub fn summarise(
         }
         outputs.velocity = (!arrested).then_some(t.velocity);
         outputs.creep_velocity = arrested.then_some(t.velocity);
+        outputs.velocity_stderr = t.stderr.filter(|_| !arrested);
         outputs.drag = Some(t.drag);
-        if case.fluid.rheology.yield_stress() > 0.0 {
+        if case.fluid.rheology.yield_stress() > 0.0 && kind != Kind::Suspension {
             let (along, across) = envelope.unwrap_or((0.0, 0.0));
             outputs.envelope_along = Some(along / diameter);
             outputs.envelope_across = Some(across / diameter);

@@ -10,11 +10,21 @@
 //! - `towed`: the drag $F = \mathbf F_h\cdot\hat{\mathbf U} - \rho_f V_p a$ (the hydrodynamic
 //!   force less the buoyancy of the mean pressure gradient $\rho_f a$ that drives the flow); the
 //!   run stops when $F$ is steady over `window` times $d/U$.
+//! - `suspension`: the hindered settling velocity, the spheres' volume-weighted mean velocity
+//!   in the zero-volume-flux frame (Richardson & Zaki's $U$), $U = \sum_p V_p U_p/\sum_p V_p -
+//!   \bar u = (1 - \phi)(\langle U_p\rangle - \bar u_f)$ along $\hat{\mathbf g}$, with $\bar u$ the
+//!   mean over the grid, the mixture's volume flux. It fluctuates, so it is not waited on to be steady: once the
+//!   suspension has settled `transient` diameters $d$ (the largest spheres') relative to the
+//!   fluid, $\int|U|\,dt \ge$ `transient` $d$, its samples are collected over `window` more
+//!   diameters settled, and the run stops with their mean and batch-means standard error
+//!   (`observe::batch_means`). A suspension whose mean velocity is steady over `window`
+//!   relaxation times (of $d$) and slower than the arrest threshold is `arrested`, as a single
+//!   sphere.
 
 use crate::cases::Kind;
-use crate::config::Case;
+use crate::config::{Case, DEFAULT_SETTLING_WINDOW};
 use crate::fluid::mean_velocity;
-use crate::observe::{relaxation_time, SteadyWindow};
+use crate::observe::{batch_means, relaxation_time, BatchEstimate, SteadyWindow};
 use crate::rheology::ViscosityLaw;
 use crate::simulation::Simulation;
 use nalgebra::Vector3;
@@ -41,6 +51,8 @@ pub struct Terminal {
     pub velocity: f64,
     /// The drag [N] (towed: measured; settling: the buoyant weight that balances it).
     pub drag: f64,
+    /// A suspension's batch-means standard error of `velocity` [m/s].
+    pub stderr: Option<f64>,
 }
 
 /// Watches the result of a run of a kind, step by step.
@@ -53,6 +65,23 @@ pub struct Monitor {
     last: f64,
     peak: f64,
     steady: Option<f64>,
+    /// The sphere whose velocity (one sphere) or diameter (a suspension: the largest) counts.
+    reference: usize,
+    /// A suspension's statistics.
+    hindered: Hindered,
+    /// The time of the last sample [s].
+    last_time: f64,
+}
+
+/// A suspension's window of statistics.
+#[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
+struct Hindered {
+    /// $\int |U|\,dt$ so far [m].
+    settled: f64,
+    /// `(Δt, U)` after the transient.
+    samples: Vec<(f64, f64)>,
+    /// The window's estimate, once it is complete.
+    estimate: Option<BatchEstimate>,
 }
 
 impl Monitor {
@@ -71,6 +100,13 @@ impl Monitor {
                 }
             }
         };
+        let reference = (0..case.particles.len())
+            .rev()
+            .max_by(|&a, &b| {
+                let diameter = |k: usize| case.particles[k].diameter;
+                diameter(a).total_cmp(&diameter(b))
+            })
+            .unwrap_or(0);
         Monitor {
             kind,
             window: SteadyWindow::default(),
@@ -78,12 +114,48 @@ impl Monitor {
             last: f64::NAN,
             peak: 0.0,
             steady: None,
+            reference,
+            hindered: Hindered::default(),
+            last_time: 0.0,
         }
+    }
+
+    /// The settling velocity of the spheres along the motion [m/s]: one sphere's relative to
+    /// the mean velocity of the fluid outside it, a suspension's (volume-weighted) in the
+    /// zero-volume-flux frame, the grid's mean velocity.
+    fn settling_velocity(&self, case: &Case, sim: &Simulation) -> f64 {
+        let solid: f64 = sim.particles.iter().map(|p| p.volume()).sum();
+        let motion: f64 = sim
+            .particles
+            .iter()
+            .map(|p| p.volume() * p.velocity.dot(&self.direction))
+            .sum();
+        let mean = Vector3::from(mean_velocity(sim.grid(), &sim.state.velocity));
+        let flux = mean.dot(&self.direction);
+        match sim.particles.as_slice() {
+            [one] => {
+                let volume: f64 = case.size.iter().product();
+                let fluid = (volume * flux - motion) / (volume - solid);
+                one.velocity.dot(&self.direction) - fluid
+            }
+            _ => motion / solid - flux,
+        }
+    }
+
+    /// Whether a steady settling velocity `u` of `case` is only the creep of its reference
+    /// sphere through a regularised solid (see `observe::terminal`).
+    fn creeps(&self, case: &Case, u: f64) -> bool {
+        let rheology = &case.fluid.rheology;
+        rheology.yield_stress() > 0.0
+            && u.abs() < case.terminal.arrest_ratio * creep(case, self.reference)
     }
 
     /// Samples the state after a step; true once the run has reached its terminal state.
     pub fn observe(&mut self, case: &Case, sim: &Simulation) -> bool {
-        let p = &sim.particles[0];
+        let p = &sim.particles[self.reference];
+        let time = sim.state.time;
+        let dt = time - self.last_time;
+        self.last_time = time;
         let (value, window) = match self.kind {
             Kind::Towed => {
                 let flow = case.flow.expect("a towed case has a mean flow");
@@ -92,18 +164,19 @@ impl Monitor {
                 let drag = sim.loads[0].force.dot(&self.direction) - pressure_gradient;
                 (drag, case.terminal.window * p.diameter / speed)
             }
-            Kind::SettlingBox | Kind::SettlingColumn => {
-                let mut u = p.velocity.dot(&self.direction);
-                if self.kind == Kind::SettlingColumn {
-                    let volume: f64 = case.size.iter().product();
-                    let mean = Vector3::from(mean_velocity(sim.grid(), &sim.state.velocity));
-                    let grid_mean = mean.dot(&self.direction);
-                    u -= (volume * grid_mean - p.volume() * u) / (volume - p.volume());
-                }
+            Kind::SettlingBox | Kind::SettlingColumn | Kind::Suspension => {
+                let u = match self.kind {
+                    Kind::SettlingBox => p.velocity.dot(&self.direction),
+                    _ => self.settling_velocity(case, sim),
+                };
                 let rheology = &case.fluid.rheology;
                 let mu = rheology.apparent_viscosity(u.abs() / p.diameter);
                 let tau = relaxation_time(p.diameter, p.density, case.fluid.density, mu);
-                (u, case.terminal.window * tau)
+                let arrest_window = match self.kind {
+                    Kind::Suspension => DEFAULT_SETTLING_WINDOW,
+                    _ => case.terminal.window,
+                };
+                (u, arrest_window * tau)
             }
         };
         self.last = value;
@@ -111,19 +184,38 @@ impl Monitor {
         if self.kind == Kind::SettlingBox {
             return false;
         }
-        let time = sim.state.time;
-        if self
+        let steady = self
             .window
-            .push(time, value, window, case.terminal.tolerance)
-        {
+            .push(time, value, window, case.terminal.tolerance);
+        if self.kind == Kind::Suspension {
+            if steady && self.creeps(case, value) {
+                self.steady = Some(self.window.mean());
+                return true;
+            }
+            return self.collect(case, p.diameter, dt, value);
+        }
+        if steady {
             self.steady = Some(self.window.mean());
         }
         self.steady.is_some()
     }
 
+    /// Adds a suspension's sample `u` lasting `dt`; true once its window is complete.
+    fn collect(&mut self, case: &Case, diameter: f64, dt: f64, u: f64) -> bool {
+        let h = &mut self.hindered;
+        if h.settled >= case.terminal.transient * diameter {
+            h.samples.push((dt, u));
+        }
+        h.settled += u.abs() * dt;
+        if h.settled >= (case.terminal.transient + case.terminal.window) * diameter {
+            h.estimate = batch_means(&h.samples, case.terminal.batches);
+        }
+        h.estimate.is_some()
+    }
+
     /// The terminal state, at the end of the run.
     pub fn terminal(&self, case: &Case) -> Terminal {
-        let p = &case.particles[0];
+        let p = &case.particles[self.reference];
         let g = Vector3::from(case.gravity).norm();
         let buoyant_weight =
             |fluid_density: f64| (p.density - fluid_density).abs() * g * p.volume();
@@ -138,39 +230,61 @@ impl Monitor {
                     },
                     velocity: Vector3::from(flow.velocity).norm(),
                     drag: self.steady.unwrap_or(self.last),
+                    stderr: None,
                 }
             }
             Kind::SettlingBox => Terminal {
                 status: TerminalStatus::Peak,
                 velocity: self.peak,
                 drag: buoyant_weight(case.fluid.density),
+                stderr: None,
             },
-            Kind::SettlingColumn => {
-                // In the column the sphere's weight is balanced by buoyancy in the mixture.
+            Kind::SettlingColumn | Kind::Suspension => {
+                // The spheres' weight is balanced by buoyancy in the mixture.
                 let volume: f64 = case.size.iter().product();
-                let mixture =
-                    case.fluid.density + p.volume() / volume * (p.density - case.fluid.density);
-                let velocity = self.steady.unwrap_or(self.last);
-                let rheology = &case.fluid.rheology;
-                let plateau = rheology.apparent_viscosity(0.0);
-                let creep = (p.density - case.fluid.density).abs() * g * p.diameter.powi(2)
-                    / (18.0 * plateau);
-                let status = match self.steady {
-                    None => TerminalStatus::Unsteady,
-                    Some(u)
-                        if rheology.yield_stress() > 0.0
-                            && u.abs() < case.terminal.arrest_ratio * creep =>
-                    {
-                        TerminalStatus::Arrested
+                let excess_mass: f64 = case
+                    .particles
+                    .iter()
+                    .map(|q| q.volume() * (q.density - case.fluid.density))
+                    .sum();
+                let mixture = case.fluid.density + excess_mass / volume;
+                let arrested = self.steady.filter(|&u| self.creeps(case, u));
+                let (status, velocity, stderr) = match (self.kind, arrested, self.steady) {
+                    (_, Some(u), _) => (TerminalStatus::Arrested, u, None),
+                    (Kind::SettlingColumn, None, Some(u)) => (TerminalStatus::Steady, u, None),
+                    (Kind::SettlingColumn, None, None) => {
+                        (TerminalStatus::Unsteady, self.last, None)
                     }
-                    Some(_) => TerminalStatus::Steady,
+                    _ => match self.hindered.estimate {
+                        Some(e) => (TerminalStatus::Steady, e.mean, Some(e.stderr)),
+                        None => {
+                            // The end time came first: what was collected, if it can be batched.
+                            let partial =
+                                batch_means(&self.hindered.samples, case.terminal.batches);
+                            (
+                                TerminalStatus::Unsteady,
+                                partial.map_or(self.last, |e| e.mean),
+                                partial.map(|e| e.stderr),
+                            )
+                        }
+                    },
                 };
                 Terminal {
                     status,
                     velocity,
                     drag: buoyant_weight(mixture),
+                    stderr,
                 }
             }
         }
     }
+}
+
+/// $U_0 = \Delta\rho\,g d^2/(18\,\mu(0))$ of sphere `reference` of `case` [m/s]: its Stokes
+/// velocity at the regularisation's plateau viscosity.
+fn creep(case: &Case, reference: usize) -> f64 {
+    let p = &case.particles[reference];
+    let g = Vector3::from(case.gravity).norm();
+    let plateau = case.fluid.rheology.apparent_viscosity(0.0);
+    (p.density - case.fluid.density).abs() * g * p.diameter.powi(2) / (18.0 * plateau)
 }

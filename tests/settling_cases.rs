@@ -91,7 +91,7 @@ fn kinds_refuse_what_they_cannot_run() {
         (
             "a dimensionless table without its kind",
             base.replace("kind = \"settling-column\"\n", ""),
-            "settling must come with kind = \"settling-column\", got no kind",
+            "settling must come with kind = \"settling-column\" or kind = \"settling-box\", got no kind",
         ),
         (
             "an unknown kind",
@@ -127,6 +127,17 @@ fn kinds_refuse_what_they_cannot_run() {
             "a [terminal] table without a kind",
             format!("{}[terminal]\ntolerance = 1e-3\n", common::SMALL_CAVITY),
             "terminal must come with a kind",
+        ),
+        (
+            "a landing for a column",
+            base.replace("[output]", "release_height = 6.0\n[output]"),
+            "settling.release_height must be given only with kind = \"settling-box\"",
+        ),
+        (
+            "a box's sphere released outside it",
+            base.replace("settling-column", "settling-box")
+                .replace("[output]", "release_height = 7.8\n[output]"),
+            "settling.release_height must keep the sphere inside the box",
         ),
         (
             "a suspension's statistics for a single sphere",
@@ -315,4 +326,28 @@ fn a_suspension_settles_hindered_and_reports_its_velocity_with_a_standard_error(
         "U/U_t = {} against (1 − φ)^2.39 = {bound}",
         u / u_t
     );
+}
+
+/// ten Cate et al. 2002 E1 given by its groups (`sweeps/examples/settling_box.toml`) is the
+/// dimensional E1 case (`sweeps/examples/ten_cate_e1.toml`): the same box, grid, fluid and sphere.
+#[test]
+fn a_settling_box_given_by_its_groups_resolves_into_ten_cate_e1() {
+    let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("sweeps/examples");
+    let load = |name: &str| settle::config::Case::load(&examples.join(name)).unwrap();
+    let (groups, dimensional) = (load("settling_box.toml"), load("ten_cate_e1.toml"));
+    let close = |a: f64, b: f64| (a / b - 1.0).abs() < 1e-12;
+    assert_eq!(groups.kind, dimensional.kind);
+    assert_eq!(groups.grid.cells, dimensional.grid.cells);
+    assert_eq!(groups.grid.boundaries, dimensional.grid.boundaries);
+    assert!((0..3).all(|a| close(groups.size[a], dimensional.size[a])));
+    assert_eq!(groups.gravity, dimensional.gravity);
+    assert_eq!(groups.body_force, [0.0; 3]);
+    assert!(close(groups.fluid.density, dimensional.fluid.density));
+    let viscosity = |c: &settle::config::Case| c.fluid.rheology.constant_viscosity().unwrap();
+    assert!(close(viscosity(&groups), viscosity(&dimensional)));
+    let (p, q) = (&groups.particles[0], &dimensional.particles[0]);
+    assert_eq!(groups.particles.len(), 1);
+    assert!(close(p.diameter, q.diameter) && close(p.density, q.density));
+    assert!((0..3).all(|a| close(p.position[a], q.position[a])));
+    assert!(groups.contacts.is_some(), "it lands through its contacts");
 }

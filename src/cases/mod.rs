@@ -2,7 +2,7 @@
 //!
 //! | kind | what | dimensionless table |
 //! |---|---|---|
-//! | `settling-box` | one free sphere released in a closed box (ten Cate et al. 2002) | none yet: given dimensionally |
+//! | `settling-box` | one free sphere released in a closed box (ten Cate et al. 2002), landing through its contacts | `[settling]`: as a column, with the release height and the contact material |
 //! | `settling-column` | one free sphere in a triply periodic column, the mean pressure gradient balancing the mixture weight | `[settling]`: $\rho_p/\rho_f$, Ga, Y, n, $d/\Delta x$ |
 //! | `towed` | one sphere held in a triply periodic box through which the fluid is driven at the mean velocity $U$ (drag at a chosen Re and Bi) | `[towed]`: Re, Bi, n, $d/\Delta x$ |
 //! | `suspension` | free spheres (one size or two) at volume fraction $\phi$ in a triply periodic cube, with contacts and the mixture-weight balance | `[suspension]`: $\rho_p/\rho_f$, Ga, Y, n, $\phi$, $d/\Delta x$ |
@@ -13,6 +13,7 @@
 //! rules are checked on the validated case however it was given (`check`), so a hand-written
 //! `settling-column` without the mixture-weight balance is refused.
 
+mod contact_material;
 mod regularisation;
 mod rules;
 mod settling_column;
@@ -24,7 +25,7 @@ pub use settling_column::{mixture_body_force, SETTLING_TABLE};
 pub use suspension::SUSPENSION_TABLE;
 pub use towed::TOWED_TABLE;
 
-use crate::config::{CaseError, MIN_CELLS_PER_DIAMETER};
+use crate::config::{multigrid_friendly, CaseError, MIN_CELLS_PER_DIAMETER};
 
 /// What a case is, as far as its terminal state and summary go.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -88,26 +89,33 @@ pub fn expand(table: &mut toml::Table, file: &str) -> Result<(), CaseError> {
             })
         }
     };
-    for (name, owner) in [
-        (SETTLING_TABLE, Kind::SettlingColumn),
-        (TOWED_TABLE, Kind::Towed),
-        (SUSPENSION_TABLE, Kind::Suspension),
-    ] {
+    let owners: [(&str, &[Kind]); 3] = [
+        (SETTLING_TABLE, &[Kind::SettlingColumn, Kind::SettlingBox]),
+        (TOWED_TABLE, &[Kind::Towed]),
+        (SUSPENSION_TABLE, &[Kind::Suspension]),
+    ];
+    for (name, owned_by) in owners {
         let Some(inputs) = table.remove(name) else {
             continue;
         };
-        if kind != Some(owner) {
+        let Some(kind) = kind.filter(|k| owned_by.contains(k)) else {
+            let names: Vec<String> = owned_by
+                .iter()
+                .map(|k| format!("kind = \"{}\"", k.name()))
+                .collect();
             return Err(CaseError::Invalid {
                 file: file.into(),
                 key: name.into(),
-                rule: format!("come with kind = \"{}\"", owner.name()),
+                rule: format!("come with {}", names.join(" or ")),
                 value: kind.map_or("no kind".into(), |k| format!("kind = \"{}\"", k.name())),
             });
-        }
-        let generated = match owner {
-            Kind::SettlingColumn => settling_column::generate(inputs, file)?,
+        };
+        let generated = match kind {
+            Kind::SettlingColumn | Kind::SettlingBox => {
+                settling_column::generate(inputs, kind, file)?
+            }
             Kind::Suspension => suspension::generate(inputs, file)?,
-            _ => towed::generate(inputs, file)?,
+            Kind::Towed => towed::generate(inputs, file)?,
         };
         merge(table, generated, name, "", file)?;
     }
@@ -231,10 +239,22 @@ fn non_negative(key: &str, value: f64, file: &str) -> Result<f64, CaseError> {
 
 /// The `[domain]` and `[boundary]` tables of a triply periodic box of `size` [m] and `cells`.
 fn periodic_box(size: [f64; 3], cells: [usize; 3]) -> [(&'static str, toml::Value); 2] {
+    bounded_box(size, cells, "periodic")
+}
+
+/// The `[domain]` and `[boundary]` tables of a closed box of `size` [m] and `cells`, a wall at
+/// rest on every face.
+fn walled_box(size: [f64; 3], cells: [usize; 3]) -> [(&'static str, toml::Value); 2] {
+    bounded_box(size, cells, "wall")
+}
+
+/// The `[domain]` and `[boundary]` tables of a box of `size` [m] and `cells` with `face` on
+/// every face.
+fn bounded_box(size: [f64; 3], cells: [usize; 3], face: &str) -> [(&'static str, toml::Value); 2] {
     let faces = ["x_min", "x_max", "y_min", "y_max", "z_min", "z_max"];
     let boundary = faces
         .iter()
-        .map(|f| (f.to_string(), toml::Value::String("periodic".into())))
+        .map(|f| (f.to_string(), toml::Value::String(face.into())))
         .collect();
     [
         (
@@ -293,24 +313,34 @@ fn invalid(key: &str, rule: &str, value: impl std::fmt::Display, file: &str) -> 
     }
 }
 
-/// The cells along an axis of `length` diameters at `per_diameter` cells each, which must be
-/// a whole power of two (a periodic axis).
-fn periodic_cells(
+/// The cells along an axis of `length` diameters at `per_diameter` cells each: a whole number
+/// the multigrid coarsens (a power of two along a `periodic` axis, `config::multigrid_friendly`).
+fn axis_cells(
     key: &str,
     length: f64,
     per_diameter: f64,
     per_diameter_key: &str,
+    periodic: bool,
     file: &str,
 ) -> Result<usize, CaseError> {
     let cells = length * per_diameter;
     let n = cells.round() as usize;
-    if (cells - n as f64).abs() > 1e-9 || !n.is_power_of_two() {
-        return Err(invalid(
+    let rule = if (cells - n as f64).abs() > 1e-9 {
+        Some("be a whole number (the cells along the axis)".to_string())
+    } else if !periodic && n < 2 {
+        Some("be at least 2 (the cells between two walls)".to_string())
+    } else {
+        multigrid_friendly(n, periodic)
+            .err()
+            .map(|rule| format!("{rule} (the cells along the axis)"))
+    };
+    match rule {
+        Some(rule) => Err(invalid(
             &format!("{key} × {per_diameter_key}"),
-            "be a power of two (the cells along a periodic axis)",
+            &rule,
             format!("{length} × {per_diameter} = {cells}"),
             file,
-        ));
+        )),
+        None => Ok(n),
     }
-    Ok(n)
 }

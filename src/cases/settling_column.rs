@@ -14,6 +14,11 @@
 //! $d/W$; docs/VALIDATION.md gives it), and the same box with the sphere held in a stream is the
 //! `towed` case.
 //!
+//! With `kind = "settling-box"` the same table gives a `settling-box` instead: a closed box of
+//! $W \times W \times H$ diameters (default $8 \times 8 \times 16$), walls at rest on every face, no
+//! body force, the sphere on the box's axis `release_height` diameters above the floor, and the
+//! contacts of its landing (`contact_material`).
+//!
 //! `[settling]` resolves against the reference scales $d$, $\rho_f$, $g$ (defaults 10 mm,
 //! 1000 kg/m³, 9.81 m/s²): $\rho_p = (\rho_p/\rho_f)\,\rho_f$,
 //! $u_g = \sqrt{|\rho_p/\rho_f - 1|\,g d}$, $K = \rho_f u_g^{2-n} d^n/\mathrm{Ga}$,
@@ -21,10 +26,11 @@
 //! `duration` $d/u_g$ with steps of at most $\tau/N$ (`steps_per_relaxation`, see
 //! `time_table`).
 
+use super::contact_material::ContactInputs;
 use super::regularisation::{Fluid, RegularisationInputs};
 use super::{
-    float3, invalid, non_negative, periodic_box, periodic_cells, positive, positive_or,
-    read_inputs, resolution, sphere, table, time_table,
+    axis_cells, float3, invalid, non_negative, periodic_box, positive, positive_or, read_inputs,
+    resolution, sphere, table, time_table, walled_box, Kind,
 };
 use super::{DEFAULT_DIAMETER, DEFAULT_FLUID_DENSITY};
 use crate::config::CaseError;
@@ -46,6 +52,11 @@ struct Inputs {
     height: Option<f64>,
     duration: Option<f64>,
     steps_per_relaxation: Option<f64>,
+    /// A box only: the sphere's starting height above the floor [d].
+    release_height: Option<f64>,
+    /// A box only: the contacts of its landing.
+    #[serde(flatten)]
+    contact: ContactInputs,
 }
 
 /// The inputs every settling case shares, one sphere or many: its groups, regularisation and
@@ -165,6 +176,10 @@ pub(super) fn resolve_groups(
 /// Default column width and height [d].
 pub const DEFAULT_WIDTH: f64 = 8.0;
 pub const DEFAULT_HEIGHT: f64 = 32.0;
+/// Default height of a settling box [d] (its width is the column's).
+pub const DEFAULT_BOX_HEIGHT: f64 = 16.0;
+/// Default release height of a box's sphere, as a fraction of the box's height.
+pub const DEFAULT_RELEASE: f64 = 0.75;
 /// Default longest run [d/u_g].
 pub const DEFAULT_DURATION: f64 = 200.0;
 
@@ -181,18 +196,38 @@ pub fn mixture_body_force(
     gravity.map(|g| -g * mixture / fluid_density)
 }
 
-/// The case keys of a `[settling]` table.
-pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseError> {
+/// The case keys of a `[settling]` table, for a column or (`kind` = `SettlingBox`) a box.
+pub(super) fn generate(inputs: Value, kind: Kind, file: &str) -> Result<toml::Table, CaseError> {
     let key = |name: &str| format!("{SETTLING_TABLE}.{name}");
     let inputs: Inputs = read_inputs(inputs, SETTLING_TABLE, file)?;
+    let is_box = kind == Kind::SettlingBox;
+    let box_only = [
+        ("release_height", inputs.release_height.is_some()),
+        ("restitution", inputs.contact.restitution.is_some()),
+        ("friction", inputs.contact.friction.is_some()),
+        ("collision_time", inputs.contact.collision_time.is_some()),
+    ];
+    if let Some((name, _)) = box_only.iter().find(|(_, given)| *given && !is_box) {
+        return Err(invalid(
+            &key(name),
+            "be given only with kind = \"settling-box\" (a column's sphere never lands)",
+            "a value",
+            file,
+        ));
+    }
     let settling = resolve_groups(&inputs.groups, SETTLING_TABLE, file)?;
     let per_d = resolution(inputs.cells_per_diameter, SETTLING_TABLE, file)?;
     let width = positive_or(SETTLING_TABLE, "width", inputs.width, DEFAULT_WIDTH, file)?;
+    let default_height = if is_box {
+        DEFAULT_BOX_HEIGHT
+    } else {
+        DEFAULT_HEIGHT
+    };
     let height = positive_or(
         SETTLING_TABLE,
         "height",
         inputs.height,
-        DEFAULT_HEIGHT,
+        default_height,
         file,
     )?;
     let duration = positive_or(
@@ -203,8 +238,34 @@ pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseErr
         file,
     )?;
     let cells_per_diameter = key("cells_per_diameter");
-    let across = periodic_cells(&key("width"), width, per_d, &cells_per_diameter, file)?;
-    let along = periodic_cells(&key("height"), height, per_d, &cells_per_diameter, file)?;
+    let across = axis_cells(
+        &key("width"),
+        width,
+        per_d,
+        &cells_per_diameter,
+        !is_box,
+        file,
+    )?;
+    let along = axis_cells(
+        &key("height"),
+        height,
+        per_d,
+        &cells_per_diameter,
+        !is_box,
+        file,
+    )?;
+    let release = inputs.release_height.unwrap_or(DEFAULT_RELEASE * height);
+    if is_box && !(release > 0.5 && release < height - 0.5) {
+        return Err(invalid(
+            &key("release_height"),
+            &format!(
+                "keep the sphere inside the box, in (0.5, height − 0.5) = (0.5, {})",
+                height - 0.5
+            ),
+            release,
+            file,
+        ));
+    }
 
     let Settling {
         diameter: d,
@@ -217,14 +278,20 @@ pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseErr
     } = settling;
     let size = [width * d, width * d, height * d];
     let gravity = [0.0, 0.0, -g];
-    let excess_mass = (rho_p - rho_f) * PI * d.powi(3) / 6.0;
-    let body_force = mixture_body_force(gravity, rho_f, excess_mass, size.iter().product());
     fluid_table.insert("gravity".into(), float3(gravity));
-    fluid_table.insert("body_force".into(), float3(body_force));
-
-    let [domain, boundary] = periodic_box(size, [across, across, along]);
-    let centre = [0.5 * size[0], 0.5 * size[1], 0.75 * size[2]];
-    Ok(table([
+    if !is_box {
+        let excess_mass = (rho_p - rho_f) * PI * d.powi(3) / 6.0;
+        let body_force = mixture_body_force(gravity, rho_f, excess_mass, size.iter().product());
+        fluid_table.insert("body_force".into(), float3(body_force));
+    }
+    let cells = [across, across, along];
+    let [domain, boundary] = if is_box {
+        walled_box(size, cells)
+    } else {
+        periodic_box(size, cells)
+    };
+    let centre = [0.5 * size[0], 0.5 * size[1], release * d];
+    let mut keys = table([
         domain,
         boundary,
         ("fluid", Value::Table(fluid_table)),
@@ -239,5 +306,11 @@ pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseErr
             )?,
         ),
         ("particles", sphere(d, rho_p, centre, "free")),
-    ]))
+    ]);
+    if is_box {
+        for (name, value) in inputs.contact.tables(d, u_g, SETTLING_TABLE, file)? {
+            keys.insert(name.into(), value);
+        }
+    }
+    Ok(keys)
 }

@@ -12,15 +12,14 @@
 //! `[suspension]` takes the groups and reference scales of `[settling]` (ρ_p/ρ_f, Ga, Y, n, d,
 //! ρ_f, g, the regularisation), with $d$ the large spheres' diameter, and: φ; a second,
 //! smaller species of diameter `size_ratio` $d$ holding `small_share` of the solid volume; the
-//! packing's `seed`; $d/\Delta x$ and $W$; the contact material (dry `restitution`,
-//! `friction`), whose stiffness gives two of the smallest spheres the Hertz contact time
-//! `collision_time` $d/u_g$ at the impact speed $u_g$ (a head-on impact at $u_g$ then overlaps
-//! $u_g t_c/2.94$, 0.34 % of $d$ at the default); and the run's `duration` $d/u_g$ and
-//! `steps_per_relaxation` (of the smallest sphere's relaxation time).
+//! packing's `seed`; $d/\Delta x$ and $W$; the contact material (`contact_material`); and the
+//! run's `duration` $d/u_g$ and `steps_per_relaxation` (of the smallest sphere's relaxation
+//! time).
 
+use super::contact_material::ContactInputs;
 use super::settling_column::{resolve_groups, GroupInputs, Settling};
 use super::{
-    float3, invalid, mixture_body_force, periodic_box, periodic_cells, positive_or, read_inputs,
+    axis_cells, float3, invalid, mixture_body_force, periodic_box, positive_or, read_inputs,
     resolution, table, time_table,
 };
 use crate::config::{CaseError, MIN_CELLS_PER_DIAMETER};
@@ -46,23 +45,14 @@ struct Inputs {
     width: Option<f64>,
     duration: Option<f64>,
     steps_per_relaxation: Option<f64>,
-    restitution: Option<f64>,
-    friction: Option<f64>,
-    collision_time: Option<f64>,
+    #[serde(flatten)]
+    contact: ContactInputs,
 }
 
 /// Default cube side [d].
 pub const DEFAULT_WIDTH: f64 = 8.0;
 /// Default longest run [d/u_g].
 pub const DEFAULT_DURATION: f64 = 400.0;
-/// Default dry restitution and friction of the spheres (glass or quartz sand on itself).
-pub const DEFAULT_RESTITUTION: f64 = 0.9;
-pub const DEFAULT_FRICTION: f64 = 0.3;
-/// Default Hertz contact time at the impact speed $u_g$ [d/u_g].
-pub const DEFAULT_COLLISION_TIME: f64 = 0.01;
-/// Poisson's ratio of the contact material (the contact time sets the stiffness).
-const POISSON_RATIO: f64 = 0.3;
-
 /// The case keys of a `[suspension]` table.
 pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseError> {
     let name = SUSPENSION_TABLE;
@@ -126,31 +116,12 @@ pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseErr
     }
     let width = positive_or(name, "width", inputs.width, DEFAULT_WIDTH, file)?;
     let duration = positive_or(name, "duration", inputs.duration, DEFAULT_DURATION, file)?;
-    let restitution = inputs.restitution.unwrap_or(DEFAULT_RESTITUTION);
-    if !(restitution > 0.0 && restitution <= 1.0) {
-        return Err(invalid(
-            &key("restitution"),
-            "be in (0, 1]",
-            restitution,
-            file,
-        ));
-    }
-    let friction = inputs.friction.unwrap_or(DEFAULT_FRICTION);
-    if !(friction.is_finite() && friction >= 0.0) {
-        return Err(invalid(&key("friction"), "be ≥ 0", friction, file));
-    }
-    let collision_time = positive_or(
-        name,
-        "collision_time",
-        inputs.collision_time,
-        DEFAULT_COLLISION_TIME,
-        file,
-    )?;
-    let cells = periodic_cells(
+    let cells = axis_cells(
         &key("width"),
         width,
         per_d,
         &key("cells_per_diameter"),
+        true,
         file,
     )?;
 
@@ -209,14 +180,7 @@ pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseErr
         ("volume_fraction", Value::Float(phi)),
         ("species", Value::Array(species_tables)),
     ]);
-    let material = table([
-        ("name", Value::String("particle".into())),
-        ("collision_time", Value::Float(collision_time * d / u_g)),
-        ("poisson_ratio", Value::Float(POISSON_RATIO)),
-        ("restitution", Value::Float(restitution)),
-        ("friction", Value::Float(friction)),
-    ]);
-    let contacts = table([("impact_velocity", Value::Float(u_g))]);
+    let [contacts, materials] = inputs.contact.tables(d, u_g, name, file)?;
     let smallest = ratio * d;
     let [domain, boundary] = periodic_box(size, [cells; 3]);
     Ok(table([
@@ -234,7 +198,7 @@ pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseErr
             )?,
         ),
         ("packing", Value::Table(packing)),
-        ("contacts", Value::Table(contacts)),
-        ("materials", Value::Array(vec![Value::Table(material)])),
+        contacts,
+        materials,
     ]))
 }

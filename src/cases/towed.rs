@@ -15,8 +15,8 @@
 
 use super::regularisation::{Fluid, RegularisationInputs};
 use super::{
-    float3, non_negative, periodic_box, periodic_cells, positive, positive_or, read_inputs,
-    resolution, sphere, table, time_table,
+    axis_cells, float3, non_negative, periodic_box, positive, positive_or, read_inputs, resolution,
+    sphere, table, time_table,
 };
 use super::{DEFAULT_DIAMETER, DEFAULT_FLUID_DENSITY};
 use crate::config::CaseError;
@@ -90,8 +90,15 @@ pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseErr
     )?;
     let u = positive_or(TOWED_TABLE, "speed", inputs.speed, 0.1, file)?;
     let cells_per_diameter = key("cells_per_diameter");
-    let along = periodic_cells(&key("length"), length, per_d, &cells_per_diameter, file)?;
-    let across = periodic_cells(&key("width"), width, per_d, &cells_per_diameter, file)?;
+    let along = axis_cells(
+        &key("length"),
+        length,
+        per_d,
+        &cells_per_diameter,
+        true,
+        file,
+    )?;
+    let across = axis_cells(&key("width"), width, per_d, &cells_per_diameter, true, file)?;
 
     let consistency = rho_f * u.powf(2.0 - n) * d.powf(n) / reynolds;
     let fluid = Fluid {

@@ -351,3 +351,18 @@ fn a_settling_box_given_by_its_groups_resolves_into_ten_cate_e1() {
     assert!((0..3).all(|a| close(p.position[a], q.position[a])));
     assert!(groups.contacts.is_some(), "it lands through its contacts");
 }
+
+/// The same suspension in a Bingham fluid at Y = 0.1, twice the single sphere's critical yield
+/// number (Beris et al. 1985): the yield stress holds it, and it is reported arrested.
+#[test]
+fn a_suspension_well_above_the_critical_yield_number_is_arrested() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = SUSPENSION.replace("volume_fraction", "yield_number = 0.1\nvolume_fraction");
+    let s = run_summary(dir.path(), "held", &text, "2");
+    assert_eq!(s["status"], "arrested", "{s}");
+    assert!(s["outputs"]["velocity"].is_null() && s["outputs"]["velocity_stderr"].is_null());
+    assert!(
+        s["outputs"]["creep_velocity"].as_f64().unwrap() > 0.0,
+        "{s}"
+    );
+}

@@ -13,4 +13,4 @@ pub use envelope::yielded_envelope;
 pub use groups::{groups, Drag, FlowLaw, Groups};
 pub use health::{check_health, check_step, HealthFailure, HealthLimits, MIN_STEP_RATIO};
 pub use summary::{flow_law, Inputs, Outputs, RunFacts, Summary, SummaryGroups, VERSION};
-pub use terminal::{relaxation_time, SteadyWindow, MIN_WINDOW_SAMPLES};
+pub use terminal::{relaxation_time, SteadyWindow, WindowMagnitudes, MIN_WINDOW_SAMPLES};

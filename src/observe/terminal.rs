@@ -15,10 +15,20 @@ use std::collections::VecDeque;
 /// Fewest samples a window must hold before it can be steady.
 pub const MIN_WINDOW_SAMPLES: usize = 10;
 
+/// How large a result was over a window.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WindowMagnitudes {
+    pub largest: f64,
+    pub first_half: f64,
+    pub second_half: f64,
+}
+
 /// The samples of one result over the last window.
 #[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
 pub struct SteadyWindow {
     samples: VecDeque<(f64, f64)>,
+    /// Whether the samples span the whole window, with enough of them to judge it.
+    full: bool,
 }
 
 impl SteadyWindow {
@@ -30,8 +40,8 @@ impl SteadyWindow {
         while self.samples.len() > 1 && self.samples[1].0 <= t - window {
             self.samples.pop_front();
         }
-        let covered = self.samples[0].0 <= t - window;
-        if !covered || self.samples.len() < MIN_WINDOW_SAMPLES || !value.is_finite() {
+        self.full = self.samples[0].0 <= t - window && self.samples.len() >= MIN_WINDOW_SAMPLES;
+        if !self.full || !value.is_finite() {
             return false;
         }
         let (low, high) = self
@@ -40,6 +50,30 @@ impl SteadyWindow {
             .skip(1)
             .fold((value, value), |(lo, hi), &(_, q)| (lo.min(q), hi.max(q)));
         high - low <= tolerance * value.abs()
+    }
+
+    /// Once the samples span the window: the largest magnitude inside it, and the mean
+    /// magnitudes over its first and second halves (in time).
+    pub fn magnitudes(&self) -> Option<WindowMagnitudes> {
+        if !self.full {
+            return None;
+        }
+        let (start, end) = (self.samples[0].0, self.samples[self.samples.len() - 1].0);
+        let middle = 0.5 * (start + end);
+        let mut halves = [(0.0, 0usize); 2];
+        let mut largest: f64 = 0.0;
+        for &(t, q) in self.samples.iter().skip(1) {
+            largest = largest.max(q.abs());
+            let half = &mut halves[usize::from(t > middle)];
+            half.0 += q.abs();
+            half.1 += 1;
+        }
+        let mean = |(sum, count): (f64, usize)| sum / count.max(1) as f64;
+        Some(WindowMagnitudes {
+            largest,
+            first_half: mean(halves[0]),
+            second_half: mean(halves[1]),
+        })
     }
 
     /// The mean over the samples inside the window (the last one included).

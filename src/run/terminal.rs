@@ -17,9 +17,10 @@
 //!   suspension has settled `transient` diameters $d$ (the largest spheres') relative to the
 //!   fluid, $\int|U|\,dt \ge$ `transient` $d$, its samples are collected over `window` more
 //!   diameters settled, and the run stops with their mean and batch-means standard error
-//!   (`observe::batch_means`). A suspension whose mean velocity is steady over `window`
-//!   relaxation times (of $d$) and slower than the arrest threshold is `arrested`, as a single
-//!   sphere.
+//!   (`observe::batch_means`). A suspension slower than the arrest threshold throughout 20
+//!   relaxation times (of $d$, at the current speed), and no more than 10 % faster over their
+//!   second half than over their first, is `arrested`: its creeping spheres jostle, so it need
+//!   not be steady, but it must not be speeding up.
 
 use crate::cases::Kind;
 use crate::config::{Case, DEFAULT_SETTLING_WINDOW};
@@ -28,6 +29,11 @@ use crate::observe::{batch_means, relaxation_time, BatchEstimate, SteadyWindow};
 use crate::rheology::ViscosityLaw;
 use crate::simulation::Simulation;
 use nalgebra::Vector3;
+
+/// How much faster a suspension may creep over the second half of its arrest window than over
+/// the first and still be arrested: its spheres jostle by a few per cent (1.3 % in kinetic
+/// energy at Y = 0.1, φ = 0.1), where one starting from rest is several times faster.
+const ARREST_SPEED_UP: f64 = 0.1;
 
 /// The state a run of a kind ended in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -188,7 +194,14 @@ impl Monitor {
             .window
             .push(time, value, window, case.terminal.tolerance);
         if self.kind == Kind::Suspension {
-            if steady && self.creeps(case, value) {
+            // A crowd of creeping spheres jostles, so its velocity need not be steady to be
+            // arrested: slower than the threshold throughout the window and not speeding up
+            // (a start from rest, or a crowd yielding its way out, speeds up).
+            let held = self.window.magnitudes().is_some_and(|m| {
+                self.creeps(case, m.largest)
+                    && m.second_half <= (1.0 + ARREST_SPEED_UP) * m.first_half
+            });
+            if held {
                 self.steady = Some(self.window.mean());
                 return true;
             }

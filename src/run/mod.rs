@@ -20,7 +20,8 @@ mod snapshot;
 mod summary;
 mod terminal;
 
-pub use checkpoint::{read_checkpoint, write_checkpoint, Progress, ResumeError, CHECKPOINT_FILE};
+use checkpoint::{read_checkpoint, write_checkpoint, Progress};
+pub use checkpoint::{ResumeError, CHECKPOINT_FILE};
 pub use dem_only::run_dem_case;
 pub use snapshot::{write_fields, Snapshots};
 pub use summary::summarise;

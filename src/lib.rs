@@ -7,6 +7,7 @@ pub mod cli;
 pub mod config;
 pub mod dataset;
 pub mod dem;
+pub mod fit;
 pub mod fluid;
 pub mod grid;
 pub mod ibm;

@@ -151,3 +151,66 @@ fn hindered_settling_exponents_are_recovered_within_their_confidence_intervals()
         recovery(&model, &[5.0, 2.5, 0.2], &cases, SEEDS),
     );
 }
+
+/// Two rows 30 % fast among 16: the squared loss is pulled off the truth, Huber's is not, and
+/// it weights the two down.
+#[test]
+fn a_huber_fit_discounts_outliers_that_pull_a_squared_fit() {
+    let model = builtin("newtonian").unwrap();
+    let truth = [0.2, 0.6];
+    let ga: Vec<f64> = (0..16).map(|k| 10f64.powf(k as f64 / 5.0)).collect();
+    let clean = csv(
+        &model,
+        &truth,
+        &design(&ga, &[0.0], &[1.0], &[0.0]),
+        NOISE,
+        9,
+        false,
+    );
+    let header: Vec<&str> = clean.lines().next().unwrap().split(',').collect();
+    let velocity = header.iter().position(|c| *c == "velocity").unwrap();
+    let outliers = [5, 11];
+    let data: String = clean
+        .lines()
+        .enumerate()
+        .map(|(line, text)| {
+            let mut fields: Vec<String> = text.split(',').map(String::from).collect();
+            if outliers.contains(&line) {
+                let u: f64 = fields[velocity].parse().unwrap();
+                fields[velocity] = (1.3 * u).to_string();
+            }
+            fields.join(",") + "\n"
+        })
+        .collect();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("outliers.csv");
+    std::fs::write(&path, data).unwrap();
+    let dataset = read_dataset(&path, &[]).unwrap();
+    let squared = fit(&dataset, &model, &settings(0)).unwrap();
+    let huber_settings = Settings {
+        loss: Loss::parse("huber", None).unwrap(),
+        ..settings(0)
+    };
+    let huber = fit(&dataset, &model, &huber_settings).unwrap();
+    let error = |f: &Fit| {
+        f.estimates
+            .iter()
+            .zip(&truth)
+            .map(|(e, t)| ((e.value - t) / t).abs())
+            .fold(0.0, f64::max)
+    };
+    assert!(
+        error(&huber) < 0.5 * error(&squared),
+        "huber {:.4} against squared {:.4}",
+        error(&huber),
+        error(&squared)
+    );
+    for (i, w) in huber.robust_weights.iter().enumerate() {
+        // Line k of the file is row k − 1.
+        if outliers.contains(&(i + 1)) {
+            assert!(*w < 0.2, "outlier {i}: weight {w}");
+        } else {
+            assert!(*w > 0.5, "row {i}: weight {w}");
+        }
+    }
+}

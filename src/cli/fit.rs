@@ -4,8 +4,8 @@
 
 use super::Failure;
 use crate::fit::{
-    builtin, correlation, fit, load_spec, markdown, read_dataset, report, write_plots, Filter,
-    FitError, Hindered, Loss, Model, Settings, BUILTIN_NAMES,
+    beside, builtin, correlation, fit, load_spec, markdown, read_dataset, report, write_plots,
+    Filter, FitError, Hindered, Loss, Model, Settings, BUILTIN_NAMES,
 };
 use crate::io::write_atomic;
 use clap::Args;
@@ -135,19 +135,12 @@ pub fn run(args: FitArgs) -> Result<(), Failure> {
         &fitted,
         plot_names,
     );
-    let with_extension = |ext: &str| {
-        let name = stem
-            .file_name()
-            .map(|n| n.to_string_lossy().to_string())
-            .unwrap_or_default();
-        stem.with_file_name(format!("{name}.{ext}"))
-    };
-    let json_path = with_extension("json");
+    let json_path = beside(&stem, ".json");
     let json = serde_json::to_string_pretty(&result)
         .map_err(|e| Failure::failed(format!("cannot encode the report: {e}")))?;
     write_atomic(&json_path, format!("{json}\n").as_bytes())
         .map_err(|e| Failure::failed(format!("cannot write {}: {e}", json_path.display())))?;
-    let md_path = with_extension("md");
+    let md_path = beside(&stem, ".md");
     write_atomic(&md_path, markdown(&result).as_bytes())
         .map_err(|e| Failure::failed(format!("cannot write {}: {e}", md_path.display())))?;
     println!(

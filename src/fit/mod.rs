@@ -46,6 +46,6 @@ pub use published::{
     ansley_smith_q, atapattu, beris_arrests, clift_grace_weber, correlation, correlations,
     dallavalle, schiller_naumann, Correlation, BERIS_CRITICAL_YIELD_NUMBER,
 };
-pub use report::{markdown, metrics_table, report, Report};
+pub use report::{beside, markdown, metrics_table, report, Report};
 pub use rows::{read_dataset, Dataset, Filter, Observation, Row};
 pub use spec::load_spec;

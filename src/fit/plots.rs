@@ -14,9 +14,10 @@ use super::error::FitError;
 use super::fluid::{Fluid, Groups};
 use super::model::{predict_with, Model, Prediction};
 use super::published::correlations;
+use super::report::beside;
 use super::rows::{Observation, Row};
 use crate::io::write_atomic;
-use plotters::coord::Shift;
+use plotters::coord::{CoordTranslate, Shift};
 use plotters::prelude::*;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
@@ -171,15 +172,22 @@ fn draw_parity<DB: DrawingBackend>(
             .label(s.label.clone())
             .legend(move |(x, y)| Circle::new((x + 8, y), 4, style));
     }
+    legend(&mut chart, SeriesLabelPosition::UpperLeft)
+}
+
+/// The legend box at `position`.
+fn legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+) -> DrawResult<()> {
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
+        .position(position)
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .label_font(("sans-serif", 14))
         .draw()
-        .map_err(e)?;
-    Ok(())
+        .map_err(|e| format!("{e:?}"))
 }
 
 /// The two parity panels side by side.
@@ -305,15 +313,7 @@ fn draw_drag<DB: DrawingBackend>(
         .map_err(e)?
         .label("fitted, at each row's Bi and n")
         .legend(move |(x, y)| Circle::new((x + 8, y), 6, colour.stroke_width(1)));
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 14))
-        .draw()
-        .map_err(e)?;
-    Ok(())
+    legend(&mut chart, SeriesLabelPosition::UpperRight)
 }
 
 /// Draws `draw` into `stem.svg` and `stem.png`, and returns their paths.
@@ -396,22 +396,15 @@ pub fn write_plots(
             });
         }
     }
-    let file = |suffix: &str| {
-        let name = stem
-            .file_name()
-            .map(|n| n.to_string_lossy().to_string())
-            .unwrap_or_default();
-        stem.with_file_name(format!("{name}_{suffix}"))
-    };
     let mut written = both_formats(
-        &file("parity"),
+        &beside(stem, "_parity"),
         (1300, 620),
         |area| parity_figure(area, &velocity_series, &cd_series),
         |area| parity_figure(area, &velocity_series, &cd_series),
     )?;
     if let Some(law) = model.drag_law() {
         written.extend(both_formats(
-            &file("drag"),
+            &beside(stem, "_drag"),
             (900, 650),
             |area| draw_drag(area, model, law, rows, theta),
             |area| draw_drag(area, model, law, rows, theta),

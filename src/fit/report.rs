@@ -13,6 +13,7 @@ use super::rows::{Dataset, Observation};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::fmt::Write;
+use std::path::{Path, PathBuf};
 
 #[derive(Debug, Clone, Serialize)]
 pub struct Report {
@@ -80,6 +81,15 @@ pub struct RowResult {
     pub observed_drag: Option<f64>,
     pub predicted_drag: Option<f64>,
     pub robust_weight: f64,
+}
+
+/// The file `STEM` + `suffix` beside the output stem (`fitting/hb` + `.json`, `_parity`).
+pub fn beside(stem: &Path, suffix: &str) -> PathBuf {
+    let name = stem
+        .file_name()
+        .map(|n| n.to_string_lossy().to_string())
+        .unwrap_or_default();
+    stem.with_file_name(format!("{name}{suffix}"))
 }
 
 /// The report of `fit`.

@@ -258,7 +258,7 @@ fn draw_drag<DB: DrawingBackend>(
     let [observed, fitted] = drag_points(rows, law, theta);
     let x_range = log_range(observed.iter().map(|p| p.0));
     let mut curves = vec![(
-        format!("{} (fitted), Newtonian", model.name()),
+        format!("{} (fitted)", model.name()),
         newtonian_curve(law, theta, &x_range),
     )];
     for c in correlations() {
@@ -272,7 +272,10 @@ fn draw_drag<DB: DrawingBackend>(
             .chain(curves.iter().flat_map(|(_, c)| c.iter().map(|p| p.1))),
     );
     let mut chart = ChartBuilder::on(area)
-        .caption("C_d against Re*", ("sans-serif", 20))
+        .caption(
+            "C_d against Re* (curves: Bi = 0, n = 1)",
+            ("sans-serif", 20),
+        )
         .margin(12)
         .x_label_area_size(45)
         .y_label_area_size(70)

@@ -326,6 +326,13 @@ pub fn markdown(report: &Report) -> String {
     }
     t += "\n## Metrics\n\n";
     t += &metrics_table(report);
+    if report.cross_validation.is_none() && s.folds > 0 {
+        let _ = writeln!(
+            t,
+            "\nCross-validation: not run, the rows form fewer than two groups by {}.",
+            s.group_by.join(", ")
+        );
+    }
     t += "\nMARE: mean absolute relative error over the rows observed and predicted moving; RMSE and bias of log10(predicted/observed) of the fitted quantity (U_t, or the drag of a towed sphere); arrests held: arrested rows the law holds, of all arrested; false arrests: moving rows the law holds.\n";
     if !report.plots.is_empty() {
         t += "\n## Plots\n\n";

@@ -44,9 +44,9 @@ pub struct FitArgs {
     /// Keep only rows with COLUMN OP NUMBER (OP: <, <=, >, >=, =); repeatable. Empty fields pass.
     #[arg(long)]
     pub filter: Vec<String>,
-    /// The drag law giving a lone sphere's U_t for `hindered`.
-    #[arg(long, default_value = "clift-grace-weber")]
-    pub reference: String,
+    /// The drag law giving a lone sphere's U_t for `hindered` [default: clift-grace-weber].
+    #[arg(long)]
+    pub reference: Option<String>,
     /// Write no plots.
     #[arg(long)]
     pub no_plots: bool,
@@ -61,11 +61,17 @@ fn failure(e: FitError) -> Failure {
 }
 
 /// The model `name`: a built-in form, `hindered`, or a spec file.
-fn model(name: &str, reference: &str) -> Result<Box<dyn Model>, FitError> {
+fn model(name: &str, reference: Option<&str>) -> Result<Box<dyn Model>, FitError> {
+    if name != "hindered" && reference.is_some() {
+        return Err(FitError::BadArgument(
+            "--reference goes with --model hindered".into(),
+        ));
+    }
     if let Some(m) = builtin(name) {
         return Ok(Box::new(m));
     }
     if name == "hindered" {
+        let reference = reference.unwrap_or("clift-grace-weber");
         let reference = correlation(reference).ok_or_else(|| {
             FitError::BadArgument(format!(
                 "--reference must be a published drag law (schiller-naumann, clift-grace-weber, darby-ansley-smith, atapattu), not {reference:?}"
@@ -91,7 +97,7 @@ pub fn run(args: FitArgs) -> Result<(), Failure> {
         .collect::<Result<Vec<_>, _>>()
         .map_err(failure)?;
     let loss = Loss::parse(&args.loss, args.loss_scale).map_err(failure)?;
-    let model = model(&args.model, &args.reference).map_err(failure)?;
+    let model = model(&args.model, args.reference.as_deref()).map_err(failure)?;
     let dataset = read_dataset(&args.data, &filters).map_err(failure)?;
     if let Some(column) = args.group_by.iter().find(|c| !dataset.columns.contains(c)) {
         return Err(Failure::bad_input(format!(

@@ -10,7 +10,7 @@ use super::least_squares::{central_jacobian, minimise, Loss};
 use super::metrics::{metrics, Metrics};
 use super::model::{Model, Prediction};
 use super::residuals::{is_data_point, scaled_residuals, uncertainties};
-use super::rows::{Dataset, Row};
+use super::rows::{DatasetRows, Row};
 use nalgebra::DVector;
 use serde::Serialize;
 
@@ -88,7 +88,7 @@ pub fn check_rows(model: &dyn Model, rows: &[&Row], terminal: usize) -> Result<(
 
 /// Fits `model` to the rows of `dataset` it applies to.
 pub fn fit<'a>(
-    dataset: &'a Dataset,
+    dataset: &'a DatasetRows,
     model: &dyn Model,
     settings: &Settings,
 ) -> Result<Fit<'a>, FitError> {

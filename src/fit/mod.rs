@@ -47,5 +47,5 @@ pub use published::{
     dallavalle, schiller_naumann, Correlation, BERIS_CRITICAL_YIELD_NUMBER,
 };
 pub use report::{beside, markdown, metrics_table, report, Report};
-pub use rows::{read_dataset, Dataset, Filter, Observation, Row};
+pub use rows::{read_dataset, DatasetRows, Filter, Observation, Row};
 pub use spec::load_spec;

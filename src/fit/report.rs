@@ -9,7 +9,7 @@ use super::drag_law::Balance;
 use super::fitting::{Estimate, Fit, Settings};
 use super::metrics::Metrics;
 use super::model::{Model, Prediction};
-use super::rows::{Dataset, Observation};
+use super::rows::{DatasetRows, Observation};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::fmt::Write;
@@ -94,7 +94,7 @@ pub fn beside(stem: &Path, suffix: &str) -> PathBuf {
 
 /// The report of `fit`.
 pub fn report(
-    dataset: &Dataset,
+    dataset: &DatasetRows,
     model: &dyn Model,
     settings: &Settings,
     filters: &[String],

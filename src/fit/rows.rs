@@ -132,7 +132,7 @@ impl Filter {
 
 /// The rows of a dataset file, with what was skipped and the file's hash.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Dataset {
+pub struct DatasetRows {
     pub path: PathBuf,
     /// SHA-256 of the file's bytes, hex.
     pub sha256: String,
@@ -159,7 +159,7 @@ const REQUIRED: [(&str, &str); 9] = [
 ];
 
 /// Reads `path`, keeping the terminal rows that pass `filters`.
-pub fn read_dataset(path: &Path, filters: &[Filter]) -> Result<Dataset, FitError> {
+pub fn read_dataset(path: &Path, filters: &[Filter]) -> Result<DatasetRows, FitError> {
     let read_error = |reason: String| FitError::Read {
         path: path.into(),
         reason,
@@ -191,7 +191,7 @@ pub fn read_dataset(path: &Path, filters: &[Filter]) -> Result<Dataset, FitError
             return Err(missing(&filter.column, "--filter names"));
         }
     }
-    let mut dataset = Dataset {
+    let mut dataset = DatasetRows {
         path: path.into(),
         sha256,
         total: 0,

@@ -1,9 +1,11 @@
 //! The coupled time step of fluid and resolved spheres, in algorithm order:
 //!
 //! ```text
-//! IBM takes Xⁿ, Uⁿ, Ωⁿ → fluid step (advection, viscous solve with the force estimate,
-//! multi-direct forcing, projection) → hydrodynamic loads from the marker forces and the inner
-//! momenta → rigid-body update to Xⁿ⁺¹, Uⁿ⁺¹, Ωⁿ⁺¹ (positions wrapped into periodic axes)
+//! IBM takes Uⁿ, Ωⁿ and puts the markers at Xⁿ + ΔtUⁿ → fluid step (pressure moved with the
+//! spheres, advection, viscous solve with the force estimate, multi-direct forcing towards the
+//! free spheres' implicit Uⁿ⁺¹, Ωⁿ⁺¹, projection) → hydrodynamic loads from the marker forces
+//! and the inner momenta → rigid-body update to Xⁿ⁺¹, Uⁿ⁺¹, Ωⁿ⁺¹ (positions wrapped into
+//! periodic axes)
 //! ```
 //!
 //! A case without particles is the fluid step alone. A `[stream]` starts the fluid at the free
@@ -18,12 +20,11 @@
 //! below $g_c = 2\Delta x$ with the fluid's apparent viscosity from the last step.
 //!
 //! The time step: the fluid's CFL step, the spheres' own CFL bound $C h / \sum_d |U_d|$, and,
-//! for free spheres, their Stokes relaxation time in the most viscous state of the fluid,
-//! $\Delta t \le \tau_p = \rho_p d^2 / (18\,\mu(\dot\gamma \to 0))$. The coupling of the
-//! sphere's velocity to the viscous stress is explicit, and a step longer than $\tau_p$ makes it
-//! overshoot (seen as a sphere thrown out of an unyielded Bingham fluid at $\Delta t/\tau_p \approx
-//! 10^3$). With a regularised yield stress the plateau viscosity is large, so this bound is what
-//! limits yield-stress settling runs until the coupling is made implicit.
+//! for free spheres, the bound of their buoyant weight's acceleration
+//! $\sqrt{2 C h / a}$, $a = |1 - \rho_f/\rho_p|\,|\mathbf g|$ (a sphere released from rest
+//! moves at most $C h$ in its first step), like the fluid's gravity bound. Nothing bounds it by
+//! a sphere's relaxation time: the coupling of a free sphere's velocity to the forcing is
+//! implicit (`ibm::implicit`), and the pressure moves with the sphere (`ibm::moving_pressure`).
 
 use crate::config::Case;
 use crate::dem::{ContactState, Dem, Lubricant, Lubrication, Overlap, DEFAULT_ROUGHNESS};
@@ -31,7 +32,6 @@ use crate::fluid::{Both, FluidSolver, FluidState, MeanFlow, StepStats, UniformSt
 use crate::grid::{Field, Grid};
 use crate::ibm::{ForcingState, ImmersedSpheres};
 use crate::particles::{advance, HydrodynamicLoad, Motion, Particle};
-use crate::rheology::ViscosityLaw;
 use nalgebra::Vector3;
 use std::time::Instant;
 
@@ -101,6 +101,7 @@ impl Simulation {
                 &particles,
                 &state.velocity,
                 case.fluid.density,
+                Vector3::from(case.gravity),
                 case.ibm,
             )
         });
@@ -193,30 +194,27 @@ impl Simulation {
         self.ibm.as_ref().map_or(0, ImmersedSpheres::marker_count)
     }
 
-    /// The CFL-limited step of the fluid, also bounded by the spheres' speeds and relaxation
-    /// times (see the module doc).
+    /// The CFL-limited step of the fluid, also bounded by the spheres' speeds and, for free
+    /// spheres, by the acceleration of their buoyant weight (see the module doc).
     pub fn cfl_time_step(&self, cfl: f64, dt_max: Option<f64>) -> Option<f64> {
         let fluid = self.solver.cfl_time_step(&self.state, cfl, dt_max);
         let grid = self.grid();
-        let rate = self
-            .particles
-            .iter()
-            .map(|p| {
-                (0..3)
-                    .map(|a| p.velocity[a].abs() / grid.spacing[a])
-                    .sum::<f64>()
-            })
-            .fold(0.0, f64::max);
-        let mut particles = (rate > 0.0).then(|| cfl / rate);
-        let mu = self.solver.properties.rheology.apparent_viscosity(0.0);
-        for p in self.particles.iter().filter(|p| p.motion == Motion::Free) {
-            let relaxation = p.density * p.diameter * p.diameter / (18.0 * mu);
-            particles = Some(particles.map_or(relaxation, |dt: f64| dt.min(relaxation)));
-        }
-        match (fluid, particles) {
-            (Some(a), Some(b)) => Some(a.min(b)),
-            (a, b) => a.or(b),
-        }
+        let h_min = grid.spacing.iter().cloned().fold(f64::INFINITY, f64::min);
+        let fluid_density = self.solver.properties.density;
+        let bounds = self.particles.iter().filter_map(|p| {
+            let rate: f64 = (0..3).map(|a| p.velocity[a].abs() / grid.spacing[a]).sum();
+            let moving = (rate > 0.0).then(|| cfl / rate);
+            let acceleration = match p.motion {
+                Motion::Free => (1.0 - fluid_density / p.density).abs() * self.gravity.norm(),
+                _ => 0.0,
+            };
+            let falling = (acceleration > 0.0).then(|| (2.0 * cfl * h_min / acceleration).sqrt());
+            match (moving, falling) {
+                (Some(a), Some(b)) => Some(a.min(b)),
+                (a, b) => a.or(b),
+            }
+        });
+        bounds.chain(fluid).reduce(f64::min)
     }
 
     /// Whether the spheres have a contact model.
@@ -249,7 +247,7 @@ impl Simulation {
         for p in &mut self.particles {
             p.release_if_due(self.state.time);
         }
-        ibm.follow(&self.particles);
+        ibm.follow(&self.solver.grid, &self.particles, dt);
         let following = clock.elapsed().as_secs_f64();
         let fluid = match self.stream.as_mut() {
             Some(stream) => self

@@ -68,7 +68,7 @@ impl ImmersedForcing for UniformStream {
     fn predict(&mut self, _: &Grid, _: &mut [Field; 3]) {}
 
     /// Relaxes the predictor in the fringe, then refills the ghosts.
-    fn correct(&mut self, grid: &Grid, velocity: &mut [Field; 3], tau: f64) {
+    fn correct(&mut self, grid: &Grid, velocity: &mut [Field; 3], _dt: f64, tau: f64) {
         let a = self.axis;
         for (component, field) in velocity.iter_mut().enumerate() {
             let layout = Layout::face_centred(grid, component);

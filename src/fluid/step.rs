@@ -1,11 +1,12 @@
 //! One time step of the fluid (SBDF2 with incremental rotational projection):
 //!
 //! $$\frac{\alpha_0 u^* + \alpha_1 u^n + \alpha_2 u^{n-1}}{\Delta t}
-//!   = -(\beta_0 N^n + \beta_1 N^{n-1}) - \frac{\nabla p^n}{\rho} +
+//!   = -(\beta_0 N^n + \beta_1 N^{n-1}) - \frac{\nabla p^\sharp}{\rho} +
 //!     \frac1\rho\nabla\cdot\big(2\mu\,\mathbf D(u^*)\big) + \mathbf a,$$
 //!
 //! then the projection $u^{n+1} = u^* - \frac{\Delta t}{\alpha_0\rho}\nabla\phi$ and
-//! $p^{n+1} = p^n + \phi - \mu \nabla\cdot u^*$. A Newtonian fluid's viscous term is
+//! $p^{n+1} = p^\sharp + \phi - \mu \nabla\cdot u^*$, with $p^\sharp = p^n$ but where an
+//! immersed boundary moves it (`ImmersedForcing::move_pressure`). A Newtonian fluid's viscous term is
 //! $\nu\nabla^2 u^*$, three decoupled Helmholtz solves (`viscous`); any other rheology is solved
 //! coupled with the viscosity lagged at $\tfrac12(u^n + u^{n-1})$ (`coupled_viscous`), so the
 //! step is never limited by the viscosity or its contrast; the rotational correction then uses
@@ -180,6 +181,8 @@ pub struct FluidSolver {
     pub projection: Projection,
     advection: [Field; 3],
     rhs: [Field; 3],
+    /// The predictor's pressure $p^\sharp$: $p^n$, moved with the immersed boundaries.
+    pressure_guess: Field,
 }
 
 /// The viscous solve of a Newtonian fluid (three decoupled Helmholtz problems) or of any other
@@ -214,6 +217,7 @@ impl FluidSolver {
             projection,
             advection: zero(),
             rhs: zero(),
+            pressure_guess: Field::zeros(grid.cells),
             grid,
             properties,
         }
@@ -297,9 +301,15 @@ impl FluidSolver {
         fill_velocity_ghosts(grid, &mut state.velocity);
         advection(grid, &state.velocity, &mut self.advection);
         wrap_periodic(&mut state.pressure, &grid.cell_layout());
+        self.pressure_guess
+            .data
+            .copy_from_slice(&state.pressure.data);
+        forcing.move_pressure(grid, &state.pressure, &mut self.pressure_guess);
+        wrap_periodic(&mut self.pressure_guess, &grid.cell_layout());
         assemble_rhs(
             grid,
             &props,
+            &self.pressure_guess,
             state,
             &self.advection,
             &coefficients,
@@ -339,7 +349,7 @@ impl FluidSolver {
 
         let viscous_done = clock.elapsed().as_secs_f64();
         fill_velocity_ghosts(grid, &mut state.velocity);
-        forcing.correct(grid, &mut state.velocity, dt / coefficients.alpha[0]);
+        forcing.correct(grid, &mut state.velocity, dt, dt / coefficients.alpha[0]);
         let forcing_done = clock.elapsed().as_secs_f64();
         let pressure = self.projection.project(
             grid,
@@ -354,6 +364,7 @@ impl FluidSolver {
             ViscousSolve::Newtonian(_) => props.rheology.constant_viscosity().unwrap_or(0.0),
             ViscousSolve::Coupled(v) => v.centre_viscosity(n),
         };
+        std::mem::swap(&mut state.pressure, &mut self.pressure_guess);
         for (n, ((p, phi), div)) in state
             .pressure
             .data
@@ -386,10 +397,12 @@ impl FluidSolver {
 }
 
 /// $b_c = -(\alpha_1 u^n + \alpha_2 u^{n-1})/\Delta t - (\beta_0 N^n + \beta_1 N^{n-1})
-/// - \partial_c p^n/\rho + a_c$ on each component's unknowns.
+/// - \partial_c p^\sharp/\rho + a_c$ on each component's unknowns.
+#[allow(clippy::too_many_arguments)] // the state, the step's terms and the output, one each
 fn assemble_rhs(
     grid: &Grid,
     props: &FluidProperties,
+    pressure: &Field,
     state: &FluidState,
     advection: &[Field; 3],
     coefficients: &Bdf2,
@@ -398,7 +411,6 @@ fn assemble_rhs(
 ) {
     let [_, a1, a2] = coefficients.alpha;
     let [b0, b1] = coefficients.beta;
-    let pressure = &state.pressure;
     for (c, out) in rhs.iter_mut().enumerate() {
         out.fill(0.0);
         let layout = grid.face_layout(c);

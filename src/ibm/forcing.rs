@@ -11,6 +11,9 @@
 //!    with $\mathbf U(\mathbf X_l)$ interpolated from the current velocity, $\mathbf F_l
 //!    \mathrel{+}= \Delta\mathbf F_l$, and $u \mathrel{+}= \tau\sum_l\Delta\mathbf F_l\,
 //!    \delta_h\,\Delta V_l$; then the inner momenta $\mathbf I$, $\mathbf L$ of the forced field.
+//!    A fixed or prescribed sphere's $\mathbf U_l^d$ is its given velocity; a free sphere's is
+//!    its end-of-step velocity, solved in each iteration with the load the iteration produces
+//!    (`implicit`), so the time step is not bound by the sphere's relaxation time.
 //!
 //! A marker in the film of a wall or another sphere (`film`) is not forced, and carries no
 //! force. [`ImmersedSpheres::loads`] turns the forces and the change of the inner momenta into the
@@ -18,12 +21,14 @@
 //! number of markers: each touches its own $3^3$ nodes per component.
 
 use super::film::{FilmRule, Neighbour};
+use super::implicit::{ImplicitUpdate, InnerWeights, RigidBody};
 use super::inner::inner_momentum;
 use super::markers::SphereMarkers;
+use super::moving_pressure::carry_pressure;
 use super::stencil::Stencil;
 use crate::fluid::ImmersedForcing;
 use crate::grid::{fill_velocity_ghosts, Field, Grid};
-use crate::particles::{HydrodynamicLoad, Particle};
+use crate::particles::{minimum_image, HydrodynamicLoad, Motion, Particle};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
@@ -64,6 +69,51 @@ struct Body {
     /// $\mathbf I$, $\mathbf L$ of the last forced field, and of the one before.
     inner: (Vector3<f64>, Vector3<f64>),
     inner_before: (Vector3<f64>, Vector3<f64>),
+    /// A free sphere's inertia and start-of-step state (taken from its particle every step).
+    #[serde(skip)]
+    free: Option<RigidBody>,
+    /// The markers' inner weights in this step (a free sphere's only).
+    #[serde(skip)]
+    inner_weights: Vec<InnerWeights>,
+    /// How far the markers moved at the start of this step [m].
+    #[serde(skip)]
+    displacement: Vector3<f64>,
+}
+
+impl Body {
+    /// The load of the marker forces with the inner momenta `inner` against those of the step
+    /// before, over a step `dt`, in a fluid of density `rho` under gravity `g`.
+    fn load(
+        &self,
+        markers: &SphereMarkers,
+        inner: (Vector3<f64>, Vector3<f64>),
+        rho: f64,
+        dt: f64,
+        g: Vector3<f64>,
+    ) -> HydrodynamicLoad {
+        let (mut force, mut torque) = (Vector3::zeros(), Vector3::zeros());
+        for (r, f) in markers.offsets.iter().zip(&self.forces) {
+            force -= f;
+            torque -= r.cross(f);
+        }
+        let (i_now, l_now) = inner;
+        let (i_before, l_before) = self.inner_before;
+        HydrodynamicLoad {
+            force: rho * markers.volume * force + rho * (i_now - i_before) / dt
+                - rho * self.volume * g,
+            torque: rho * markers.volume * torque + rho * (l_now - l_before) / dt,
+        }
+    }
+
+    /// The rigid-body state of `p` if it moves freely.
+    fn free_state(p: &Particle) -> Option<RigidBody> {
+        (p.motion == Motion::Free).then(|| RigidBody {
+            mass: p.mass(),
+            moment_of_inertia: p.moment_of_inertia(),
+            velocity: p.velocity,
+            angular_velocity: p.angular_velocity,
+        })
+    }
 }
 
 /// The evolving part of [`ImmersedSpheres`], as a checkpoint keeps it.
@@ -75,6 +125,8 @@ pub struct ForcingState(Vec<Body>);
 pub struct ImmersedSpheres {
     pub settings: IbmSettings,
     fluid_density: f64,
+    /// $\mathbf g$ [m/s²], in a free sphere's equation of motion.
+    gravity: Vector3<f64>,
     /// Marker sets by diameter (spheres of one diameter share one).
     marker_sets: Vec<(f64, SphereMarkers)>,
     bodies: Vec<Body>,
@@ -82,12 +134,14 @@ pub struct ImmersedSpheres {
 }
 
 impl ImmersedSpheres {
-    /// The spheres `particles` in the fluid `velocity` (their inner momenta start from it).
+    /// The spheres `particles` in the fluid `velocity` (their inner momenta start from it),
+    /// under gravity `gravity` [m/s²].
     pub fn new(
         grid: &Grid,
         particles: &[Particle],
         velocity: &[Field; 3],
         fluid_density: f64,
+        gravity: Vector3<f64>,
         settings: IbmSettings,
     ) -> Self {
         let h = grid.spacing[0];
@@ -117,12 +171,16 @@ impl ImmersedSpheres {
                     film: vec![false; count],
                     inner,
                     inner_before: inner,
+                    free: Body::free_state(p),
+                    inner_weights: Vec::new(),
+                    displacement: Vector3::zeros(),
                 }
             })
             .collect();
         let mut spheres = ImmersedSpheres {
             settings,
             fluid_density,
+            gravity,
             marker_sets,
             bodies,
             film: FilmRule::new(grid),
@@ -139,12 +197,16 @@ impl ImmersedSpheres {
             .sum()
     }
 
-    /// Takes the spheres' positions and velocities at the start of a step.
-    pub fn follow(&mut self, particles: &[Particle]) {
+    /// Takes the spheres' velocities at the start of a step of `dt`, and places their markers
+    /// where those velocities take them by its end, $\mathbf X^n + \Delta t\,\mathbf U^n$.
+    pub fn follow(&mut self, grid: &Grid, particles: &[Particle], dt: f64) {
         for (body, p) in self.bodies.iter_mut().zip(particles) {
-            body.centre = p.position;
+            let centre = p.position + dt * p.velocity;
+            body.displacement = minimum_image(grid, centre - body.centre);
+            body.centre = centre;
             body.velocity = p.velocity;
             body.angular_velocity = p.angular_velocity;
+            body.free = Body::free_state(p);
         }
         self.mark_films();
     }
@@ -222,19 +284,9 @@ impl ImmersedSpheres {
             .iter_mut()
             .map(|body| {
                 let markers = &self.marker_sets[body.markers].1;
-                let (mut force, mut torque) = (Vector3::zeros(), Vector3::zeros());
-                for (r, f) in markers.offsets.iter().zip(&body.forces) {
-                    force -= f;
-                    torque -= r.cross(f);
-                }
-                let (i_now, l_now) = body.inner;
-                let (i_before, l_before) = body.inner_before;
+                let load = body.load(markers, body.inner, rho, dt, g);
                 body.inner_before = body.inner;
-                HydrodynamicLoad {
-                    force: rho * markers.volume * force + rho * (i_now - i_before) / dt
-                        - rho * body.volume * g,
-                    torque: rho * markers.volume * torque + rho * (l_now - l_before) / dt,
-                }
+                load
             })
             .collect()
     }
@@ -263,37 +315,49 @@ impl ImmersedSpheres {
 }
 
 impl ImmersedForcing for ImmersedSpheres {
+    fn move_pressure(&self, grid: &Grid, pressure: &Field, moved: &mut Field) {
+        for body in &self.bodies {
+            carry_pressure(
+                grid,
+                pressure,
+                moved,
+                &body.centre,
+                body.radius,
+                &body.displacement,
+            );
+        }
+    }
+
     fn predict(&mut self, grid: &Grid, rhs: &mut [Field; 3]) {
         self.spread(grid, rhs, |body, l| body.forces[l]);
     }
 
-    fn correct(&mut self, grid: &Grid, velocity: &mut [Field; 3], tau: f64) {
+    fn correct(&mut self, grid: &Grid, velocity: &mut [Field; 3], dt: f64, tau: f64) {
         let layouts: [_; 3] = std::array::from_fn(|c| grid.face_layout(c));
+        let (rho, g) = (self.fluid_density, self.gravity);
+        let sets = &self.marker_sets;
+        // A free sphere's inner weights (the markers stay put within the step) and the inner
+        // momenta of the predicted field, which each iteration then carries forward.
+        let field = &*velocity;
+        self.bodies
+            .par_iter_mut()
+            .filter(|body| body.free.is_some())
+            .for_each(|body| {
+                let offsets = &sets[body.markers].1.offsets;
+                body.inner_weights = offsets
+                    .iter()
+                    .map(|r| {
+                        let point = body.centre + r;
+                        InnerWeights::new(grid, &layouts, &point, &body.centre, body.radius)
+                    })
+                    .collect();
+                body.inner = inner_momentum(grid, field, &body.centre, body.radius);
+            });
         for _ in 0..self.settings.forcing_iterations {
             let field = &*velocity;
-            let sets = &self.marker_sets;
             self.bodies.par_iter_mut().for_each(|body| {
                 let markers = &sets[body.markers].1;
-                for (l, r) in markers.offsets.iter().enumerate() {
-                    if body.film[l] {
-                        body.increments[l] = Vector3::zeros();
-                        continue;
-                    }
-                    let point = body.centre + r;
-                    let wanted = body.velocity + body.angular_velocity.cross(r);
-                    // A component whose kernel holds no fluid node (a marker pushed into a
-                    // wall) is not forced.
-                    let increment = Vector3::from_fn(|c, _| {
-                        let stencil = Stencil::new(grid, &layouts[c], c, &point);
-                        if stencil.is_empty() {
-                            0.0
-                        } else {
-                            (wanted[c] - stencil.interpolate(&field[c])) / tau
-                        }
-                    });
-                    body.increments[l] = increment;
-                    body.forces[l] += increment;
-                }
+                body.force_iteration(grid, &layouts, markers, field, (rho, g), dt, tau);
             });
             self.spread(grid, velocity, |body, l| tau * body.increments[l]);
             fill_velocity_ghosts(grid, velocity);
@@ -302,6 +366,75 @@ impl ImmersedForcing for ImmersedSpheres {
         self.bodies.par_iter_mut().for_each(|body| {
             body.inner = inner_momentum(grid, field, &body.centre, body.radius);
         });
+    }
+}
+
+impl Body {
+    /// One forcing iteration on the markers of this sphere in `field`: the increments
+    /// $\Delta\mathbf F_l$ towards the rigid-body velocity (a free sphere's solved with them,
+    /// see `implicit`), added to the forces, and a free sphere's inner momenta carried forward
+    /// by them. `fluid` is $(\rho_f, \mathbf g)$.
+    #[allow(clippy::too_many_arguments)]
+    fn force_iteration(
+        &mut self,
+        grid: &Grid,
+        layouts: &[crate::grid::Layout; 3],
+        markers: &SphereMarkers,
+        field: &[Field; 3],
+        fluid: (f64, Vector3<f64>),
+        dt: f64,
+        tau: f64,
+    ) {
+        let (rho, g) = fluid;
+        // Ũ_l into `increments`, and which components are forced: none in a film, and none
+        // whose kernel holds no fluid node (a marker pushed into a wall).
+        let mut forced = vec![Vector3::zeros(); markers.offsets.len()];
+        for (l, r) in markers.offsets.iter().enumerate() {
+            if self.film[l] {
+                self.increments[l] = Vector3::zeros();
+                continue;
+            }
+            let point = self.centre + r;
+            for c in 0..3 {
+                let stencil = Stencil::new(grid, &layouts[c], c, &point);
+                if !stencil.is_empty() {
+                    forced[l][c] = 1.0;
+                    self.increments[l][c] = stencil.interpolate(&field[c]);
+                } else {
+                    self.increments[l][c] = 0.0;
+                }
+            }
+        }
+        let (velocity, angular_velocity) = match &self.free {
+            None => (self.velocity, self.angular_velocity),
+            Some(rigid) => {
+                let load = self.load(markers, self.inner, rho, dt, g);
+                let marker_mass = rho * markers.volume;
+                let mut update =
+                    ImplicitUpdate::new(rigid, load.force, load.torque, g, dt, tau, marker_mass);
+                for (l, r) in markers.offsets.iter().enumerate() {
+                    update.add_marker(r, &self.increments[l], &forced[l], &self.inner_weights[l]);
+                }
+                update
+                    .solve()
+                    .unwrap_or((rigid.velocity, rigid.angular_velocity))
+            }
+        };
+        let free = self.free.is_some();
+        for (l, r) in markers.offsets.iter().enumerate() {
+            let wanted = velocity + angular_velocity.cross(r);
+            let shortfall = (wanted - self.increments[l]).component_mul(&forced[l]);
+            self.increments[l] = shortfall / tau;
+            self.forces[l] += self.increments[l];
+            if free {
+                let weights = &self.inner_weights[l];
+                self.inner.0 += markers.volume * weights.momentum.component_mul(&shortfall);
+                for c in 0..3 {
+                    let e = Vector3::from_fn(|a, _| if a == c { 1.0 } else { 0.0 });
+                    self.inner.1 += markers.volume * shortfall[c] * weights.moment[c].cross(&e);
+                }
+            }
+        }
     }
 }
 
@@ -334,6 +467,7 @@ mod tests {
             &[falling.clone(), above.clone()],
             &velocity,
             1000.0,
+            Vector3::zeros(),
             IbmSettings::default(),
         );
         let offsets = spheres.marker_sets[0].1.offsets.clone();
@@ -354,7 +488,7 @@ mod tests {
         assert!(films[0] > films[1] && films[1] > 0, "{films:?}");
         assert_eq!(spheres.film_marker_count(), films[0] + films[1]);
         // The falling sphere forces the resting fluid at every marker but those in a film.
-        spheres.correct(&grid, &mut velocity, 0.01);
+        spheres.correct(&grid, &mut velocity, 0.01, 0.01);
         for (force, film) in spheres.bodies[0].forces.iter().zip(&expected[0]) {
             assert_eq!(*film, *force == Vector3::zeros(), "{force:?}");
         }

@@ -5,13 +5,17 @@
 //! One file per piece: `kernel` (the delta kernel), `markers` (the points on a sphere),
 //! `stencil` (interpolation and spreading on one staggered component), `inner` (the fluid
 //! momentum inside a sphere), `film` (the markers too close to a wall or another sphere to be
-//! forced), `forcing` (the forcing iterations and the hydrodynamic load).
+//! forced), `forcing` (the forcing iterations and the hydrodynamic load), `implicit` (a free
+//! sphere's velocity solved with its forcing), `moving_pressure` (the pressure a moving
+//! sphere carries into the next step).
 
 mod film;
 mod forcing;
+mod implicit;
 mod inner;
 mod kernel;
 mod markers;
+mod moving_pressure;
 mod stencil;
 
 pub use film::{FilmRule, Neighbour};

@@ -46,6 +46,11 @@ exponent = 100.0
 [time]
 steps = {STEPS}
 cfl = 0.5
+# The pair must stay in contact across the restart. At its CFL step (about 1e-2 s, ν Δt/h² ≈ 500
+# at the plateau viscosity) the start of a sphere in a nearly rigid fluid rings for some 20 steps
+# and separates the two by 0.07 mm (docs/VALIDATION.md, issue 20), so the steps are held at the
+# plateau's relaxation time, as the explicit coupling held them.
+dt_max = 5e-4
 
 [output]
 series_every = 2
@@ -295,7 +300,8 @@ fn a_checkpoint_that_cannot_be_taken_up_is_refused_with_why() {
 #[test]
 fn a_settling_column_paused_and_resumed_reaches_the_same_terminal_state() {
     // The arrested column of `settling_cases` (Y = 0.1, Ga = 10): its terminal monitor's window
-    // of relaxation times spans the restart.
+    // (at least 10 steps) spans the restart, which lands on the health check after half the
+    // steps (every 10 steps).
     let dir = tempfile::tempdir().unwrap();
     let case = "kind = \"settling-column\"\n[settling]\ndensity_ratio = 2.0\ngalileo = 10.0\nyield_number = 0.1\nwidth = 4\nheight = 8\n[output]\nseries_every = 10\n";
     std::fs::write(dir.path().join("column.toml"), case).unwrap();
@@ -310,7 +316,7 @@ fn a_settling_column_paused_and_resumed_reaches_the_same_terminal_state() {
     let steps = summary_without_wall_time(&straight)["run"]["steps"]
         .as_u64()
         .unwrap();
-    assert!(steps > 40, "it ended after {steps} steps");
+    assert!(steps > 20, "it ended after {steps} steps");
 
     let half = (steps / 2).to_string();
     let out = settle(

@@ -275,17 +275,31 @@ fn a_light_sphere_rises_and_its_velocity_is_counted_along_its_buoyant_weight() {
 }
 
 #[test]
-fn a_sphere_whose_coupling_blows_up_stops_with_a_diagnostic_when_its_step_collapses() {
-    // At ρ_p/ρ_f = 0.5 the explicit coupling of this coarse column is unstable: the velocity
-    // grows without bound while the CFL step shrinks to keep the CFL number in range.
+fn a_sphere_at_half_the_fluid_density_rises_stably_with_the_drag_of_the_same_sphere_towed() {
+    // The explicit coupling diverged here (issue 20); the implicit one must hold it at its CFL
+    // step, with the drag of the sphere held in the stream at its Reynolds number (Galilean
+    // invariance, as for the heavy sphere above; 2 % is the issue's criterion). It rises
+    // through the grid at ~0.3 cells a step, and its velocity wobbles by ~0.2 % as it crosses
+    // the cells, so its steadiness is judged at 3e-3.
     let dir = tempfile::tempdir().unwrap();
-    let text = column(10.0, 0.0).replace("density_ratio = 2.0", "density_ratio = 0.5");
-    std::fs::write(dir.path().join("unstable.toml"), text).unwrap();
-    let out = settle(&["run", "unstable.toml", "--out", "unstable"], dir.path());
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{stderr}");
-    assert!(stderr.contains("the time step collapsed"), "{stderr}");
-    assert!(dir.path().join("unstable/fields/last_good.vtr").exists());
+    let text = column(4.5, 0.0)
+        .replace("density_ratio = 2.0", "density_ratio = 0.5")
+        .replace("[output]", "[terminal]\ntolerance = 3e-3\n[output]");
+    let rising = run_summary(dir.path(), "light", &text, "2");
+    assert_eq!(rising["status"], "steady", "{rising}");
+    let re = rising["groups"]["re"].as_f64().unwrap();
+    assert!((0.5..1.0).contains(&re), "Re = {re}");
+    let held = run_summary(dir.path(), "towed", &towed(re), "2");
+    assert_eq!(held["status"], "steady", "{held}");
+    let (cd_rising, cd_towed) = (
+        rising["groups"]["cd"].as_f64().unwrap(),
+        held["groups"]["cd"].as_f64().unwrap(),
+    );
+    eprintln!("Re {re}: C_d rising {cd_rising}, towed {cd_towed}");
+    assert!(
+        (cd_rising / cd_towed - 1.0).abs() < 0.02,
+        "C_d rising {cd_rising} against towed {cd_towed}"
+    );
 }
 
 /// A Newtonian suspension at φ = 0.1 in a 4 d cube (12 spheres): its statistics end the run,

@@ -68,3 +68,20 @@ pub fn check_step(dt: f64, longest: f64) -> Result<(), HealthFailure> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_step_below_a_millionth_of_the_longest_has_collapsed() {
+        assert_eq!(check_step(2e-6, 1.0), Ok(()));
+        assert_eq!(
+            check_step(5e-7, 1.0),
+            Err(HealthFailure::StepCollapse {
+                dt: 5e-7,
+                longest: 1.0
+            })
+        );
+    }
+}

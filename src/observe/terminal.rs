@@ -19,6 +19,8 @@ pub const MIN_WINDOW_SAMPLES: usize = 10;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WindowMagnitudes {
     pub largest: f64,
+    /// The least value (signed).
+    pub lowest: f64,
     pub first_half: f64,
     pub second_half: f64,
 }
@@ -62,8 +64,10 @@ impl SteadyWindow {
         let middle = 0.5 * (start + end);
         let mut halves = [(0.0, 0usize); 2];
         let mut largest: f64 = 0.0;
+        let mut lowest = f64::INFINITY;
         for &(t, q) in self.samples.iter().skip(1) {
             largest = largest.max(q.abs());
+            lowest = lowest.min(q);
             let half = &mut halves[usize::from(t > middle)];
             half.0 += q.abs();
             half.1 += 1;
@@ -71,6 +75,7 @@ impl SteadyWindow {
         let mean = |(sum, count): (f64, usize)| sum / count.max(1) as f64;
         Some(WindowMagnitudes {
             largest,
+            lowest,
             first_half: mean(halves[0]),
             second_half: mean(halves[1]),
         })

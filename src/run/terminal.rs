@@ -4,7 +4,8 @@
 //!   ($\hat{\mathbf g}$ for a heavy sphere, $-\hat{\mathbf g}$ for a light one)
 //!   relative to the mean velocity of the fluid outside it,
 //!   $U = U_p - \bar u_f$, $\bar u_f = (L^3\,\bar u - V_p U_p)/(L^3 - V_p)$ with $\bar u$ the
-//!   mean over the grid; the run stops when $U$ is steady over `window` relaxation times.
+//!   mean over the grid; the run stops when $U$ is steady over `window` relaxation times (and
+//!   at least `observe::MIN_WINDOW_SAMPLES` steps), or arrested as a suspension is (below).
 //! - `settling-box`: the sphere lands on the bottom, so it has no steady state; the run goes to
 //!   its end time and reports the peak settling velocity.
 //! - `towed`: the drag $F = \mathbf F_h\cdot\hat{\mathbf U} - \rho_f V_p a$ (the hydrodynamic
@@ -25,7 +26,9 @@
 use crate::cases::Kind;
 use crate::config::{Case, DEFAULT_SETTLING_WINDOW};
 use crate::fluid::mean_velocity;
-use crate::observe::{batch_means, relaxation_time, BatchEstimate, SteadyWindow};
+use crate::observe::{
+    batch_means, relaxation_time, BatchEstimate, SteadyWindow, MIN_WINDOW_SAMPLES,
+};
 use crate::rheology::ViscosityLaw;
 use crate::simulation::Simulation;
 use nalgebra::Vector3;
@@ -182,7 +185,9 @@ impl Monitor {
                     Kind::Suspension => DEFAULT_SETTLING_WINDOW,
                     _ => case.terminal.window,
                 };
-                (u, arrest_window * tau)
+                // The step is not bound by τ_p (a creeping sphere's is tiny at the plateau
+                // viscosity), so the window also spans the fewest samples that judge it.
+                (u, (arrest_window * tau).max(MIN_WINDOW_SAMPLES as f64 * dt))
             }
         };
         self.last = value;
@@ -193,18 +198,22 @@ impl Monitor {
         let steady = self
             .window
             .push(time, value, window, case.terminal.tolerance);
-        if self.kind == Kind::Suspension {
-            // A crowd of creeping spheres jostles, so its velocity need not be steady to be
-            // arrested: slower than the threshold throughout the window and not speeding up
-            // (a start from rest, or a crowd yielding its way out, speeds up).
-            let held = self.window.magnitudes().is_some_and(|m| {
+        // A crowd of creeping spheres jostles, and one sphere creeping through the regularised
+        // solid slows down over many steps, so neither need be steady to be arrested: slower
+        // than the threshold throughout the window and not speeding up (a start from rest, or
+        // a sphere yielding its way out, speeds up); one sphere also moving along its weight
+        // throughout (its start in a nearly rigid fluid rings for some steps).
+        let held = self.kind != Kind::Towed
+            && self.window.magnitudes().is_some_and(|m| {
                 self.creeps(case, m.largest)
                     && m.second_half <= (1.0 + ARREST_SPEED_UP) * m.first_half
+                    && (self.kind == Kind::Suspension || m.lowest > 0.0)
             });
-            if held {
-                self.steady = Some(self.window.mean());
-                return true;
-            }
+        if held {
+            self.steady = Some(self.window.mean());
+            return true;
+        }
+        if self.kind == Kind::Suspension {
             return self.collect(case, p.diameter, dt, value);
         }
         if steady {

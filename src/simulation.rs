@@ -267,6 +267,7 @@ impl Simulation {
                     settings: *lubrication,
                     viscosity: &viscosity,
                 };
+                let before: Vec<Particle> = self.particles.clone();
                 substeps = dem.advance(
                     &mut self.particles,
                     &self.loads,
@@ -274,6 +275,7 @@ impl Simulation {
                     dt,
                     Some(&lubricant),
                 );
+                ibm.take_contact_loads(&before, &self.particles, &self.loads, self.gravity, dt);
             }
             None => {
                 for (p, load) in self.particles.iter_mut().zip(&self.loads) {

@@ -3,7 +3,7 @@
 
 use settle::verify::{
     array_drag, clift_grace_weber, gondret, shear_spin_ratio, ten_cate, HeldSphere, GONDRET_ST_100,
-    GONDRET_ST_100_BAND, GONDRET_ST_5, NO_REBOUND_RISE, TEN_CATE_E1, TEN_CATE_E4,
+    GONDRET_ST_100_BAND, GONDRET_ST_5, NO_REBOUND_RISE, TEN_CATE_E1, TEN_CATE_E4, VISCOUS_NUMBER,
 };
 
 /// Zick & Homsy 1982 (J. Fluid Mech. 115, 13), K = 4.292 at φ = 0.125. At d/h = 9.9 the
@@ -12,7 +12,7 @@ use settle::verify::{
 /// here) or a wrong force balance would fail.
 #[test]
 fn zick_homsy_k_phi_0125_coarse() {
-    let drag = array_drag(0.125, 16);
+    let drag = array_drag(0.125, 16, VISCOUS_NUMBER);
     let error = drag.k / 4.292 - 1.0;
     assert!(
         error.abs() < 0.10,

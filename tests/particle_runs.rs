@@ -103,7 +103,11 @@ fn a_sphere_about_to_touch_the_bottom_stops_the_run_with_status_1() {
 
 /// With `[contacts]` the same sphere lands on the bottom instead of stopping the run: lubrication
 /// brakes the last cells of its fall, the Hertz contact holds it, and it ends at rest on the
-/// floor with an overlap far below a percent of its radius.
+/// floor. Its deepest overlap is at most a dry Hertz impact's at its fastest speed v: the
+/// material's pair overlaps v_ref t_c/2.94 at v_ref = 0.2 m/s, the overlap grows as v^(4/5), and
+/// a wall's (twice the effective mass and radius of a pair) is 2^(1/5) times a pair's. At the
+/// 0.12 m/s this sphere reaches that is 1.3 % of its radius (measured 1.0–1.05 %, the explicit
+/// and the implicit coupling alike).
 #[test]
 fn a_sphere_with_contacts_lands_on_the_bottom_and_rests_there() {
     let dir = tempfile::tempdir().unwrap();
@@ -123,7 +127,14 @@ fn a_sphere_with_contacts_lands_on_the_bottom_and_rests_there() {
     let column = |name: &str| header.iter().position(|h| h == name).unwrap();
     let (z, w) = (column("z"), column("w"));
     let lowest = rows.iter().map(|r| r[z]).fold(f64::INFINITY, f64::min);
-    assert!(lowest > 0.004 * (1.0 - 0.01), "overlap {}", 0.004 - lowest);
+    let fastest = rows.iter().map(|r| r[w].abs()).fold(0.0, f64::max);
+    let (v_ref, contact_time) = (0.2, 1e-3);
+    let hertz = 2f64.powf(0.2) * v_ref * contact_time / 2.94 * (fastest / v_ref).powf(0.8);
+    assert!(
+        0.004 - lowest < hertz,
+        "overlap {} above the dry Hertz impact's {hertz} at {fastest} m/s",
+        0.004 - lowest
+    );
     let last = rows.last().unwrap();
     assert!(
         (last[z] - 0.004).abs() < 0.004 * 0.01,
@@ -137,7 +148,9 @@ fn a_sphere_with_contacts_lands_on_the_bottom_and_rests_there() {
 fn a_sphere_settling_in_a_bingham_fluid_runs_stably_with_its_yielded_envelope() {
     let dir = tempfile::tempdir().unwrap();
     // Y = τ_y/(Δρ g d) = 0.5/(500 · 9.81 · 0.008) ≈ 0.013, below the critical 0.048: it moves.
-    // The plateau viscosity μ_p + τ_y m = 50 Pa s bounds the step at τ_p ≈ 1e-4 s.
+    // The plateau viscosity μ_p + τ_y m = 50 Pa s no longer bounds the step (τ_p ≈ 1e-4 s): ten
+    // steps take it about 0.1 s, and its yielded envelope grows towards the steady one, which
+    // reaches 2.6–2.7 d along the motion at Y = 0.01 (docs/VALIDATION.md): within R and 3 d.
     let text = SMALL_SETTLING
         .replace(
             "viscosity = 0.05",
@@ -165,7 +178,7 @@ fn a_sphere_settling_in_a_bingham_fluid_runs_stably_with_its_yielded_envelope() 
     );
     let radius = 0.004;
     assert!(
-        along > radius && along < 0.016,
+        along > radius && along < 0.024,
         "envelope along gravity {along} m"
     );
     assert!(

@@ -191,10 +191,9 @@ pub const DEFAULT_STEPS_PER_RELAXATION: f64 = 20.0;
 /// The `[time]` table of a run lasting `end_time` [s] with steps of at most
 /// $\tau/N$, $\tau = (\rho_p + \rho_f/2)\,d^2/(18\,\mu_c)$ the relaxation time of the sphere
 /// at the viscosity `viscosity` $\mu_c$ of the case's shear-rate scale and $N$ =
-/// `steps_per_relaxation`. The explicit coupling of a free sphere to the fluid has a large
-/// time-step error at the CFL step when that is near $\tau$ (a Newtonian column at Re 0.7:
-/// C_d 12.7 % low at $\Delta t = \tau_p/2$, 1 % at $\tau_p/16$; docs/VALIDATION.md), and a held
-/// sphere's forcing error grows with $\nu\Delta t/\Delta x^2$.
+/// `steps_per_relaxation`. An accuracy bound, not a stability one (the coupling is implicit):
+/// a sphere moving half a cell a step through the grid has a time-step error of 1.2–1.7 % in
+/// its drag at the CFL step, 0.1–0.3 % at $\tau/20$ (docs/VALIDATION.md, issue 20).
 fn time_table(
     end_time: f64,
     relaxation: f64,

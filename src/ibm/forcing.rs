@@ -78,6 +78,10 @@ struct Body {
     /// How far the markers moved at the start of this step [m].
     #[serde(skip)]
     displacement: Vector3<f64>,
+    /// The contacts' and lubrication's mean force and torque on the sphere over the last step
+    /// [N, N m]: a free sphere's implicit update expects them again in this one.
+    #[serde(default)]
+    contact: (Vector3<f64>, Vector3<f64>),
 }
 
 impl Body {
@@ -174,6 +178,7 @@ impl ImmersedSpheres {
                     free: Body::free_state(p),
                     inner_weights: Vec::new(),
                     displacement: Vector3::zeros(),
+                    contact: (Vector3::zeros(), Vector3::zeros()),
                 }
             })
             .collect();
@@ -289,6 +294,29 @@ impl ImmersedSpheres {
                 load
             })
             .collect()
+    }
+
+    /// Takes the mean load of the contacts and lubrication over a step of `dt`: what changed
+    /// the free spheres' momenta from `before` to `after` beyond their hydrodynamic `loads` and
+    /// gravity `g`.
+    pub fn take_contact_loads(
+        &mut self,
+        before: &[Particle],
+        after: &[Particle],
+        loads: &[HydrodynamicLoad],
+        g: Vector3<f64>,
+        dt: f64,
+    ) {
+        for (((body, b), a), load) in self.bodies.iter_mut().zip(before).zip(after).zip(loads) {
+            body.contact = match a.motion {
+                Motion::Free => (
+                    a.mass() * ((a.velocity - b.velocity) / dt - g) - load.force,
+                    a.moment_of_inertia() * (a.angular_velocity - b.angular_velocity) / dt
+                        - load.torque,
+                ),
+                _ => (Vector3::zeros(), Vector3::zeros()),
+            };
+        }
     }
 
     /// Spreads `value(body, marker)` (a vector per marker, scaled by $\Delta V_l/h^3$) into
@@ -410,8 +438,8 @@ impl Body {
             Some(rigid) => {
                 let load = self.load(markers, self.inner, rho, dt, g);
                 let marker_mass = rho * markers.volume;
-                let mut update =
-                    ImplicitUpdate::new(rigid, load.force, load.torque, g, dt, tau, marker_mass);
+                let (force, torque) = (load.force + self.contact.0, load.torque + self.contact.1);
+                let mut update = ImplicitUpdate::new(rigid, force, torque, g, dt, tau, marker_mass);
                 for (l, r) in markers.offsets.iter().enumerate() {
                     update.add_marker(r, &self.increments[l], &forced[l], &self.inner_weights[l]);
                 }

@@ -24,10 +24,15 @@
 //!
 //! (over the nodes of component $c$, $\alpha$ the solid fraction of `inner`) say how much of
 //! what the marker spreads lands inside the sphere and so changes its inner momenta. The
-//! rigid-body equations $m(\mathbf U^{n+1} - \mathbf U^n)/\Delta t = \mathbf F_h + m\mathbf g$,
-//! $J(\boldsymbol\Omega^{n+1} - \boldsymbol\Omega^n)/\Delta t = \mathbf T_h$ are then a 6 × 6
-//! linear system per sphere, solved exactly, and the explicit update of `rigid_body` with the
-//! load that results gives back the same $\mathbf U^{n+1}$, $\boldsymbol\Omega^{n+1}$.
+//! rigid-body equations $m(\mathbf U^{n+1} - \mathbf U^n)/\Delta t = \mathbf F_h + m\mathbf g +
+//! \mathbf F_c$, $J(\boldsymbol\Omega^{n+1} - \boldsymbol\Omega^n)/\Delta t = \mathbf T_h +
+//! \mathbf T_c$ are then a 6 × 6 linear system per sphere, solved exactly; without contacts the
+//! explicit update of `rigid_body` with the load that results gives back the same
+//! $\mathbf U^{n+1}$, $\boldsymbol\Omega^{n+1}$. With contacts, $\mathbf F_c$, $\mathbf T_c$ are
+//! the mean load of the contacts and lubrication over the last step, expected again (the DEM
+//! sub-steps the sphere with the true ones): the fluid is driven to the velocity the sphere
+//! will have, not to the one it would have in free flight, so that a sphere braked by its
+//! lubrication film does not also drag the fluid towards the wall at its free-flight speed.
 //!
 //! Why this removes the relaxation-time bound. The viscous drag reaches the sphere only through
 //! $\tilde{\mathbf U}_l$, read after the implicit viscous solve, and the sphere's own velocity

@@ -37,7 +37,8 @@ pub use yield_stress::{
 
 pub use zick_homsy::{
     array_drag, zick_homsy_case, zick_homsy_k_phi_0027, zick_homsy_k_phi_0125,
-    zick_homsy_k_phi_0343, zick_homsy_resolution, ArrayDrag, ZICK_HOMSY,
+    zick_homsy_k_phi_0343, zick_homsy_resolution, zick_homsy_viscous_number, ArrayDrag,
+    VISCOUS_NUMBER, ZICK_HOMSY,
 };
 
 use serde::Serialize;
@@ -232,6 +233,12 @@ pub fn registry() -> Vec<Case> {
             quick: false,
             summary: "array drag error falls with d/h, φ = 0.125, 16³ and 32³",
             run: zick_homsy_resolution,
+        },
+        Case {
+            name: "zick_homsy_viscous_number",
+            quick: false,
+            summary: "array drag at νΔt/h² = 1, 10, 100 against 2, φ = 0.125, 16³ (within 0.3 %)",
+            run: zick_homsy_viscous_number,
         },
         Case {
             name: "ten_cate_e1_peak_velocity",

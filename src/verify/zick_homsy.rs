@@ -32,8 +32,11 @@ pub struct ArrayDrag {
     pub steps: u64,
 }
 
-/// $K$ of the array at `phi` on `cells`³ cells.
-pub fn array_drag(phi: f64, cells: usize) -> ArrayDrag {
+/// The viscous number $\nu\Delta t/h^2$ of the published-fraction cases.
+pub const VISCOUS_NUMBER: f64 = 2.0;
+
+/// $K$ of the array at `phi` on `cells`³ cells, in steps of `viscous_number` $h^2/\nu$.
+pub fn array_drag(phi: f64, cells: usize, viscous_number: f64) -> ArrayDrag {
     let (length, force) = (1.0, 1e-2);
     let h = length / cells as f64;
     let d = length * (6.0 * phi / std::f64::consts::PI).cbrt();
@@ -66,11 +69,11 @@ density = 1.0
 position = [{c}, {c}, {c}]
 motion = "fixed"
 "#,
-        dt = 2.0 * h * h
+        dt = viscous_number * h * h
     );
     let case = Case::from_toml(&text, "zick_homsy").expect("a valid array case");
     let mut sim = Simulation::new(&case);
-    let dt = 2.0 * h * h;
+    let dt = viscous_number * h * h;
     let superficial = |sim: &Simulation| {
         let u = &sim.state.velocity[0];
         let grid = sim.grid();
@@ -122,7 +125,7 @@ pub fn zick_homsy_case(
     tolerance: f64,
 ) -> Outcome {
     let clock = Instant::now();
-    let drag = array_drag(phi, cells);
+    let drag = array_drag(phi, cells, VISCOUS_NUMBER);
     let error = (drag.k - reference) / reference;
     Outcome {
         name: name.into(),
@@ -164,7 +167,10 @@ pub fn zick_homsy_k_phi_0343() -> Outcome {
 pub fn zick_homsy_resolution() -> Outcome {
     let clock = Instant::now();
     let reference = 4.292;
-    let runs: Vec<ArrayDrag> = [16, 32].iter().map(|&n| array_drag(0.125, n)).collect();
+    let runs: Vec<ArrayDrag> = [16, 32]
+        .iter()
+        .map(|&n| array_drag(0.125, n, VISCOUS_NUMBER))
+        .collect();
     let errors: Vec<f64> = runs.iter().map(|r| (r.k - reference) / reference).collect();
     let order =
         (errors[0].abs() / errors[1].abs()).ln() / (runs[1].resolution / runs[0].resolution).ln();
@@ -190,6 +196,48 @@ pub fn zick_homsy_resolution() -> Outcome {
             })
             .collect::<Vec<_>>()
             .join("; "),
+        seconds: clock.elapsed().as_secs_f64(),
+        curve: None,
+    }
+}
+
+/// `zick_homsy_viscous_number`: φ = 0.125 on 16³ cells (d/h = 9.9) in steps of νΔt/h² = 1, 10
+/// and 100 against 2 (the published-fraction cases'): a held sphere's steady drag must not
+/// depend on the step, within 0.3 % (issue 20).
+pub fn zick_homsy_viscous_number() -> Outcome {
+    let clock = Instant::now();
+    let base = array_drag(0.125, 16, VISCOUS_NUMBER);
+    let runs: Vec<(f64, ArrayDrag)> = [1.0, 10.0, 100.0]
+        .iter()
+        .map(|&v| (v, array_drag(0.125, 16, v)))
+        .collect();
+    let worst = runs
+        .iter()
+        .map(|(_, r)| (r.k / base.k - 1.0).abs())
+        .fold(0.0, f64::max);
+    Outcome {
+        name: "zick_homsy_viscous_number".into(),
+        quantity: "largest |K(νΔt/h²)/K(2) − 1|, φ = 0.125, 16³".into(),
+        measured: worst,
+        reference: 0.0,
+        error: worst,
+        criterion: "≤ 3e-3".into(),
+        passed: worst <= 3e-3,
+        source: "Zick & Homsy 1982 (VALIDATION.md §2); the step-independence of issue 20".into(),
+        detail: std::iter::once(format!(
+            "νΔt/h² = 2: K = {:.4} ({} steps)",
+            base.k, base.steps
+        ))
+        .chain(runs.iter().map(|(v, r)| {
+            format!(
+                "νΔt/h² = {v}: K = {:.4} ({:+.3} %, {} steps)",
+                r.k,
+                100.0 * (r.k / base.k - 1.0),
+                r.steps
+            )
+        }))
+        .collect::<Vec<_>>()
+        .join("; "),
         seconds: clock.elapsed().as_secs_f64(),
         curve: None,
     }

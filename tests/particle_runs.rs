@@ -148,15 +148,15 @@ fn a_sphere_with_contacts_lands_on_the_bottom_and_rests_there() {
 fn a_sphere_settling_in_a_bingham_fluid_runs_stably_with_its_yielded_envelope() {
     let dir = tempfile::tempdir().unwrap();
     // Y = τ_y/(Δρ g d) = 0.5/(500 · 9.81 · 0.008) ≈ 0.013, below the critical 0.048: it moves.
-    // The plateau viscosity μ_p + τ_y m = 50 Pa s no longer bounds the step (τ_p ≈ 1e-4 s): ten
-    // steps take it about 0.1 s, and its yielded envelope grows towards the steady one, which
-    // reaches 2.6–2.7 d along the motion at Y = 0.01 (docs/VALIDATION.md): within R and 3 d.
+    // The steps are held at τ_p ≈ 1e-4 s at the plateau viscosity μ_p + τ_y m = 50 Pa s: at its
+    // CFL step (νΔt/h² ≈ 500 there) a sphere released into the unyielded fluid rings for some
+    // 20 steps and moves up at the tenth (docs/VALIDATION.md, issue 20).
     let text = SMALL_SETTLING
         .replace(
             "viscosity = 0.05",
             "\n[fluid.rheology]\nmodel = \"bingham\"\nyield_stress = 0.5\nplastic_viscosity = 0.05\nregularisation = \"papanastasiou\"\nexponent = 100.0",
         )
-        .replace("steps = 6", "steps = 10");
+        .replace("steps = 6", "steps = 10\ndt_max = 1e-4");
     let text = text.replace(
         "[fluid]\ndensity = 1000.0\n\n[fluid.rheology]",
         "[fluid]\ndensity = 1000.0\ngravity = [0.0, 0.0, -9.81]\n\n[fluid.rheology]",
@@ -178,7 +178,7 @@ fn a_sphere_settling_in_a_bingham_fluid_runs_stably_with_its_yielded_envelope() 
     );
     let radius = 0.004;
     assert!(
-        along > radius && along < 0.024,
+        along > radius && along < 0.016,
         "envelope along gravity {along} m"
     );
     assert!(

@@ -199,25 +199,29 @@ fn kinds_refuse_what_they_cannot_run() {
     );
 }
 
+/// Runs the settling column `text` to its steady state and the same sphere towed at its Re in
+/// the same box; returns the column's Re and both drag coefficients (column, towed).
+fn column_and_towed_drag(dir: &Path, text: &str) -> (f64, f64, f64) {
+    let settled = run_summary(dir, "column", text, "2");
+    assert_eq!(settled["status"], "steady", "{settled}");
+    let re = settled["groups"]["re"].as_f64().unwrap();
+    let held = run_summary(dir, "towed", &towed(re), "2");
+    assert_eq!(held["status"], "steady", "{held}");
+    let cd = |s: &serde_json::Value| s["groups"]["cd"].as_f64().unwrap();
+    eprintln!("Re {re}: C_d column {}, towed {}", cd(&settled), cd(&held));
+    (re, cd(&settled), cd(&held))
+}
+
 #[test]
 fn a_newtonian_settling_column_at_re_1_has_the_drag_of_the_same_sphere_towed() {
     // The column's sphere settles to Re ≈ 1; the same sphere held in the same periodic box
     // (4 d × 4 d × 8 d) with the fluid driven past it at that Re is the same flow seen from the
     // sphere (Galilean invariance), so it must feel the same drag coefficient. 2 % allows for
-    // the two discretisations differing (a moving against a fixed immersed boundary, and the
-    // free sphere's explicit coupling, about 1 % at τ/20).
+    // the two discretisations differing (a moving against a fixed immersed boundary: the moving
+    // one's time-step error is 0.3–0.7 % at τ/20, docs/VALIDATION.md).
     let dir = tempfile::tempdir().unwrap();
-    let settled = run_summary(dir.path(), "column", &column(5.5, 0.0), "2");
-    assert_eq!(settled["status"], "steady", "{settled}");
-    let re = settled["groups"]["re"].as_f64().unwrap();
+    let (re, cd_column, cd_towed) = column_and_towed_drag(dir.path(), &column(5.5, 0.0));
     assert!((0.8..1.25).contains(&re), "Re = {re}");
-    let held = run_summary(dir.path(), "towed", &towed(re), "2");
-    assert_eq!(held["status"], "steady", "{held}");
-    let (cd_column, cd_towed) = (
-        settled["groups"]["cd"].as_f64().unwrap(),
-        held["groups"]["cd"].as_f64().unwrap(),
-    );
-    eprintln!("Re {re}: C_d column {cd_column}, towed {cd_towed}");
     assert!(
         (cd_column / cd_towed - 1.0).abs() < 0.02,
         "C_d column {cd_column} against towed {cd_towed}"
@@ -285,17 +289,8 @@ fn a_sphere_at_half_the_fluid_density_rises_stably_with_the_drag_of_the_same_sph
     let text = column(4.5, 0.0)
         .replace("density_ratio = 2.0", "density_ratio = 0.5")
         .replace("[output]", "[terminal]\ntolerance = 3e-3\n[output]");
-    let rising = run_summary(dir.path(), "light", &text, "2");
-    assert_eq!(rising["status"], "steady", "{rising}");
-    let re = rising["groups"]["re"].as_f64().unwrap();
+    let (re, cd_rising, cd_towed) = column_and_towed_drag(dir.path(), &text);
     assert!((0.5..1.0).contains(&re), "Re = {re}");
-    let held = run_summary(dir.path(), "towed", &towed(re), "2");
-    assert_eq!(held["status"], "steady", "{held}");
-    let (cd_rising, cd_towed) = (
-        rising["groups"]["cd"].as_f64().unwrap(),
-        held["groups"]["cd"].as_f64().unwrap(),
-    );
-    eprintln!("Re {re}: C_d rising {cd_rising}, towed {cd_towed}");
     assert!(
         (cd_rising / cd_towed - 1.0).abs() < 0.02,
         "C_d rising {cd_rising} against towed {cd_towed}"

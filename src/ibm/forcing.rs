@@ -78,6 +78,9 @@ struct Body {
     /// How far the markers moved at the start of this step [m].
     #[serde(skip)]
     displacement: Vector3<f64>,
+    /// Which components of each marker a forcing iteration forces (1) or not (0): a work array.
+    #[serde(skip)]
+    forced: Vec<Vector3<f64>>,
     /// The contacts' and lubrication's mean force and torque on the sphere over the last step
     /// [N, N m]: a free sphere's implicit update expects them again in this one.
     #[serde(default)]
@@ -178,6 +181,7 @@ impl ImmersedSpheres {
                     free: Body::free_state(p),
                     inner_weights: Vec::new(),
                     displacement: Vector3::zeros(),
+                    forced: Vec::new(),
                     contact: (Vector3::zeros(), Vector3::zeros()),
                 }
             })
@@ -416,7 +420,9 @@ impl Body {
         let (rho, g) = fluid;
         // Ũ_l into `increments`, and which components are forced: none in a film, and none
         // whose kernel holds no fluid node (a marker pushed into a wall).
-        let mut forced = vec![Vector3::zeros(); markers.offsets.len()];
+        let mut forced = std::mem::take(&mut self.forced);
+        forced.clear();
+        forced.resize(markers.offsets.len(), Vector3::zeros());
         for (l, r) in markers.offsets.iter().enumerate() {
             if self.film[l] {
                 self.increments[l] = Vector3::zeros();
@@ -463,6 +469,7 @@ impl Body {
                 }
             }
         }
+        self.forced = forced;
     }
 }
 

@@ -10,8 +10,9 @@
 //!
 //! A case without particles is the fluid step alone. A `[stream]` starts the fluid at the free
 //! stream and relaxes it in its fringe before the spheres force it. A `[flow]` starts it at its
-//! mean velocity and, after each step, restores that mean by the uniform shift of
-//! `fluid::MeanFlow` (the mean pressure gradient).
+//! mean velocity and holds it by the mean pressure gradient (`fluid::MeanFlow`): the last
+//! step's driving acceleration acts on the next as a body force, and the uniform shift after
+//! the step supplies only what changed.
 //!
 //! With `[contacts]` the rigid-body update is the discrete element method's (`dem`): the
 //! hydrodynamic loads of the fluid step are frozen while the spheres take as many equal
@@ -50,6 +51,8 @@ pub struct Simulation {
     flow: Option<MeanFlow>,
     /// The driving acceleration $a$ of the last step's mean flow [m/s²] (0 without one).
     pub driving_acceleration: f64,
+    /// The case's own body acceleration of the fluid (gravity and any given force) [m/s²].
+    body_acceleration: [f64; 3],
     /// The contacts and their lubrication, if the case has them.
     dem: Option<(Dem, Lubrication)>,
     gravity: Vector3<f64>,
@@ -123,6 +126,7 @@ impl Simulation {
             stream: case.stream,
             flow: case.flow,
             driving_acceleration: 0.0,
+            body_acceleration: case.fluid.acceleration,
             gravity: Vector3::from(case.gravity),
         }
     }
@@ -231,6 +235,7 @@ impl Simulation {
 
     /// Advances fluid and spheres by `dt`.
     pub fn step(&mut self, dt: f64) -> CoupledStats {
+        self.drive_mean_flow();
         let Some(ibm) = self.ibm.as_mut() else {
             let fluid = match self.stream.as_mut() {
                 Some(stream) => self.solver.step_forced(&mut self.state, dt, stream),
@@ -296,7 +301,21 @@ impl Simulation {
         }
     }
 
-    /// Restores the mean flow after a step of `dt`, if the case has one.
+    /// The fluid's body acceleration for the next step: the case's own, plus the last step's
+    /// driving acceleration along the mean flow. Driven inside the step, a steady flow needs no
+    /// shift after it; a shift would move the fluid at the spheres' markers by $a\,\Delta t$ a
+    /// step, and the drag would be that of a flow slower by as much (0.4 % for a towed sphere at
+    /// Re 1 in steps of νΔt/h² = 2.4, with the shift alone).
+    fn drive_mean_flow(&mut self) {
+        if let Some(flow) = self.flow {
+            let mut acceleration = self.body_acceleration;
+            acceleration[flow.axis] += self.driving_acceleration;
+            self.solver.properties.acceleration = acceleration;
+        }
+    }
+
+    /// Restores the mean flow after a step of `dt`, if the case has one; the driving
+    /// acceleration of the step is the one it was driven with plus the shift's.
     fn hold_mean_flow(&mut self, dt: f64) {
         let Some(flow) = self.flow else {
             return;
@@ -308,7 +327,7 @@ impl Simulation {
             .map(|p| p.volume() * p.velocity[flow.axis])
             .sum();
         let grid = &self.solver.grid;
-        self.driving_acceleration =
+        self.driving_acceleration +=
             flow.hold(grid, &mut self.state.velocity, solid, solid_motion, dt);
     }
 }

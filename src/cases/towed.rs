@@ -10,17 +10,19 @@
 //! `[towed]` resolves against the reference scales $d$, $\rho_f$, $U$ (defaults 10 mm,
 //! 1000 kg/m³, 0.1 m/s): $K = \rho_f U^{2-n} d^n/\mathrm{Re}$ (Re is $\mathrm{Re}_{PL}$, the
 //! Newtonian Re for $n = 1$), $\tau_y = \mathrm{Bi}\,K (U/d)^n$, the shear-rate scale $U/d$, and
-//! the run lasts at most `duration` $d/U$ with steps of at most $\tau/N$, $\tau$ the relaxation
-//! time of a neutrally buoyant sphere (`steps_per_relaxation`, see `time_table`).
+//! the run lasts at most `duration` $d/U$ in CFL steps. A held sphere's steady drag does not
+//! depend on the step (its forcing is consistent with the viscous solve,
+//! `ibm::forcing::consistent`, and the mean flow is driven inside the step): at Re 1 it is within
+//! 0.04 % at νΔt/h² = 2.4 of its value at 0.27 (docs/VALIDATION.md), so nothing bounds the step
+//! by a relaxation time.
 
 use super::regularisation::{Fluid, RegularisationInputs};
 use super::{
     axis_cells, float3, non_negative, periodic_box, positive, positive_or, read_inputs, resolution,
-    sphere, table, time_table,
+    sphere, table,
 };
 use super::{DEFAULT_DIAMETER, DEFAULT_FLUID_DENSITY};
 use crate::config::CaseError;
-use crate::observe::relaxation_time;
 use serde::Deserialize;
 use toml::Value;
 
@@ -56,6 +58,15 @@ pub const DEFAULT_DURATION: f64 = 40.0;
 pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseError> {
     let key = |name: &str| format!("{TOWED_TABLE}.{name}");
     let inputs: Inputs = read_inputs(inputs, TOWED_TABLE, file)?;
+    if inputs.steps_per_relaxation.is_some() {
+        return Err(CaseError::Withdrawn {
+            file: file.into(),
+            key: key("steps_per_relaxation"),
+            replacement: "a held sphere's steady drag does not depend on the step, which is the \
+                          CFL step (issue 20; `[time]` dt_max bounds it if wanted)"
+                .into(),
+        });
+    }
     let reynolds = inputs.reynolds.ok_or_else(|| CaseError::Missing {
         file: file.into(),
         key: key("reynolds"),
@@ -119,13 +130,7 @@ pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseErr
         ("flow", Value::Table(flow)),
         (
             "time",
-            time_table(
-                duration * d / u,
-                relaxation_time(d, rho_f, rho_f, consistency * (u / d).powf(n - 1.0)),
-                inputs.steps_per_relaxation,
-                TOWED_TABLE,
-                file,
-            )?,
+            Value::Table(table([("end_time", Value::Float(duration * d / u))])),
         ),
         (
             "particles",

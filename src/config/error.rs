@@ -38,4 +38,10 @@ pub enum CaseError {
         rule: String,
         value: String,
     },
+    #[error("{file}: {key} is no longer an input: {replacement}")]
+    Withdrawn {
+        file: String,
+        key: String,
+        replacement: String,
+    },
 }

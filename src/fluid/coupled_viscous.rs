@@ -30,6 +30,7 @@
 //! spectrally equivalent to the coupled operator with a constant independent of the contrast.
 
 use super::strain_rate::{StaggeredScalar, StrainRate};
+use super::ViscousResponse;
 use crate::grid::{
     fill_velocity_ghosts, fill_velocity_ghosts_with, wrap_periodic, Boundary, Centring, Field,
     Grid, Layout, WallGhost,
@@ -240,6 +241,22 @@ impl CoupledViscous {
         );
         fill_velocity_ghosts(grid, velocity);
         stats
+    }
+}
+
+/// One symmetric V-cycle per component of the diagonal blocks of the last
+/// [`CoupledViscous::solve`] (its preconditioner, with its $\sigma$ and viscosity): spectrally
+/// equivalent to the coupled $H^{-1}$ at any viscosity contrast.
+impl ViscousResponse for CoupledViscous {
+    fn respond(&mut self, force: &[Field; 3], response: &mut [Field; 3]) {
+        for ((multigrid, operator), (f, out)) in self
+            .multigrid
+            .iter_mut()
+            .zip(&self.preconditioners)
+            .zip(force.iter().zip(response.iter_mut()))
+        {
+            multigrid.symmetric_cycle_from_zero(operator, out, f);
+        }
     }
 }
 

@@ -14,7 +14,7 @@
 //! with $\tau = \Delta t/\alpha_0$, so any $\lambda_\max$ is stable. A body upstream of the fringe
 //! then sees a free stream whose confinement is set by the box's cross-section alone.
 
-use super::ImmersedForcing;
+use super::{ImmersedForcing, ViscousResponse};
 use crate::grid::{fill_velocity_ghosts, Field, Grid, Layout};
 
 /// The free stream and its fringe.
@@ -68,7 +68,14 @@ impl ImmersedForcing for UniformStream {
     fn predict(&mut self, _: &Grid, _: &mut [Field; 3]) {}
 
     /// Relaxes the predictor in the fringe, then refills the ghosts.
-    fn correct(&mut self, grid: &Grid, velocity: &mut [Field; 3], _dt: f64, tau: f64) {
+    fn correct(
+        &mut self,
+        grid: &Grid,
+        velocity: &mut [Field; 3],
+        _dt: f64,
+        tau: f64,
+        _: &mut dyn ViscousResponse,
+    ) {
         let a = self.axis;
         for (component, field) in velocity.iter_mut().enumerate() {
             let layout = Layout::face_centred(grid, component);

@@ -6,7 +6,10 @@
 //! force density to the right-hand side before the viscous solve (`predict`), and it corrects
 //! the predictor, $u^{**} = u^* + \tau\,\Delta\mathbf f$ with $\tau = \Delta t/\alpha_0$, so that
 //! the velocity at its markers is the prescribed one (`correct`). The projection then acts on
-//! $u^{**}$.
+//! $u^{**}$. Where the viscous solve can say how it would have answered a force,
+//! $\Delta u = H^{-1}\Delta\mathbf f$ with $H = \alpha_0/\Delta t - \nu\nabla_h^2$
+//! ([`ViscousResponse`]), the correction can use that answer instead of the local
+//! $\tau\,\Delta\mathbf f$, which is good only while $\nu\Delta t/h^2 \ll 1$.
 
 use crate::grid::{Field, Grid};
 
@@ -18,8 +21,24 @@ pub trait ImmersedForcing {
     /// Adds the force-density estimate [m/s²] to the right-hand side of each component.
     fn predict(&mut self, grid: &Grid, rhs: &mut [Field; 3]);
     /// Corrects the predicted velocity in place (ghosts filled on entry) in a step of `dt`
-    /// [s] whose forcing scale is `tau` = Δt/α₀ [s].
-    fn correct(&mut self, grid: &Grid, velocity: &mut [Field; 3], dt: f64, tau: f64);
+    /// [s] whose forcing scale is `tau` = Δt/α₀ [s]; `response` is the viscous solve's.
+    fn correct(
+        &mut self,
+        grid: &Grid,
+        velocity: &mut [Field; 3],
+        dt: f64,
+        tau: f64,
+        response: &mut dyn ViscousResponse,
+    );
+}
+
+/// How the implicit viscous solve of this step answers a force density.
+pub trait ViscousResponse {
+    /// Writes into `response` [m/s] an approximation of $H^{-1}\mathbf f$ for the force density
+    /// `force` [m/s²], with homogeneous boundary values: a fixed symmetric positive definite
+    /// operator (the same `force` always gives the same `response`, and the operator is
+    /// symmetric), so that a conjugate-gradient iteration may be built on it.
+    fn respond(&mut self, force: &[Field; 3], response: &mut [Field; 3]);
 }
 
 /// No immersed boundary.
@@ -27,7 +46,15 @@ pub struct NoForcing;
 
 impl ImmersedForcing for NoForcing {
     fn predict(&mut self, _: &Grid, _: &mut [Field; 3]) {}
-    fn correct(&mut self, _: &Grid, _: &mut [Field; 3], _: f64, _: f64) {}
+    fn correct(
+        &mut self,
+        _: &Grid,
+        _: &mut [Field; 3],
+        _: f64,
+        _: f64,
+        _: &mut dyn ViscousResponse,
+    ) {
+    }
 }
 
 /// Two forcings in turn: `.0` predicts and corrects before `.1` (a fringe, then the immersed
@@ -48,8 +75,15 @@ impl ImmersedForcing for Both<'_> {
         self.1.predict(grid, rhs);
     }
 
-    fn correct(&mut self, grid: &Grid, velocity: &mut [Field; 3], dt: f64, tau: f64) {
-        self.0.correct(grid, velocity, dt, tau);
-        self.1.correct(grid, velocity, dt, tau);
+    fn correct(
+        &mut self,
+        grid: &Grid,
+        velocity: &mut [Field; 3],
+        dt: f64,
+        tau: f64,
+        response: &mut dyn ViscousResponse,
+    ) {
+        self.0.correct(grid, velocity, dt, tau, &mut *response);
+        self.1.correct(grid, velocity, dt, tau, response);
     }
 }

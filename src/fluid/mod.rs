@@ -27,7 +27,7 @@ pub use diagnostics::{
     cfl_number, divergence_field, kinetic_energy, max_divergence, max_speed_per_axis, mean_velocity,
 };
 pub use fringe::UniformStream;
-pub use immersed::{Both, ImmersedForcing, NoForcing};
+pub use immersed::{Both, ImmersedForcing, NoForcing, ViscousResponse};
 pub use mean_flow::MeanFlow;
 pub use projection::Projection;
 pub use step::{

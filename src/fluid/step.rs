@@ -19,6 +19,7 @@
 
 use super::{
     advection, cfl_time_step, CoupledViscous, ImmersedForcing, NoForcing, Projection, Viscous,
+    ViscousResponse,
 };
 use crate::grid::{fill_velocity_ghosts, wrap_periodic, Field, Grid};
 use crate::parallel::{for_each_row, SharedMut};
@@ -349,7 +350,12 @@ impl FluidSolver {
 
         let viscous_done = clock.elapsed().as_secs_f64();
         fill_velocity_ghosts(grid, &mut state.velocity);
-        forcing.correct(grid, &mut state.velocity, dt, dt / coefficients.alpha[0]);
+        let response: &mut dyn ViscousResponse = match &mut self.viscous {
+            ViscousSolve::Newtonian(v) => v.as_mut(),
+            ViscousSolve::Coupled(v) => v.as_mut(),
+        };
+        let tau = dt / coefficients.alpha[0];
+        forcing.correct(grid, &mut state.velocity, dt, tau, response);
         let forcing_done = clock.elapsed().as_secs_f64();
         let pressure = self.projection.project(
             grid,

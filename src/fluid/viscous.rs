@@ -7,6 +7,7 @@
 //! $\nu\,\tfrac83 u_{w,c}/h^2$ is added to $b_c$ here; free-slip walls impose zero shear; the
 //! wall-normal component is held at zero on the wall. The time step never depends on $\nu$.
 
+use super::ViscousResponse;
 use crate::grid::{Boundary, Centring, Field, Grid};
 use crate::solvers::{
     AxisBc, Multigrid, MultigridSettings, SolveStats, StencilOperator, WALL_SOURCE_FACTOR,
@@ -76,6 +77,21 @@ impl Viscous {
             let tolerance = (self.tolerance * scale).max(f64::MIN_POSITIVE);
             self.multigrid[c].solve(operator, &mut velocity[c], &mut rhs[c], tolerance)
         })
+    }
+}
+
+/// One symmetric V-cycle per component with the operators of the last [`Viscous::solve`]
+/// (its $\sigma$): within about a tenth of $H^{-1}\mathbf f$.
+impl ViscousResponse for Viscous {
+    fn respond(&mut self, force: &[Field; 3], response: &mut [Field; 3]) {
+        for ((multigrid, operator), (f, out)) in self
+            .multigrid
+            .iter_mut()
+            .zip(&self.operators)
+            .zip(force.iter().zip(response.iter_mut()))
+        {
+            multigrid.symmetric_cycle_from_zero(operator, out, f);
+        }
     }
 }
 

@@ -20,15 +20,19 @@
 //! hydrodynamic force and torque of `particles::rigid_body`. Marker work is proportional to the
 //! number of markers: each touches its own $3^3$ nodes per component.
 
+mod consistent;
+
 use super::film::{FilmRule, Neighbour};
 use super::implicit::{ImplicitUpdate, InnerWeights, RigidBody};
 use super::inner::inner_momentum;
 use super::markers::SphereMarkers;
 use super::moving_pressure::carry_pressure;
 use super::stencil::Stencil;
-use crate::fluid::ImmersedForcing;
+use crate::fluid::{ImmersedForcing, ViscousResponse};
 use crate::grid::{fill_velocity_ghosts, Field, Grid};
 use crate::particles::{minimum_image, HydrodynamicLoad, Motion, Particle};
+use consistent::Consistent;
+pub use consistent::ConsistentStats;
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
@@ -138,6 +142,9 @@ pub struct ImmersedSpheres {
     marker_sets: Vec<(f64, SphereMarkers)>,
     bodies: Vec<Body>,
     film: FilmRule,
+    /// Work of the forcing consistent with the viscous solve, and what its last call did.
+    consistent: Consistent,
+    pub last_consistent: ConsistentStats,
 }
 
 impl ImmersedSpheres {
@@ -193,6 +200,8 @@ impl ImmersedSpheres {
             marker_sets,
             bodies,
             film: FilmRule::new(grid),
+            consistent: Consistent::default(),
+            last_consistent: ConsistentStats::default(),
         };
         spheres.mark_films();
         spheres
@@ -323,22 +332,22 @@ impl ImmersedSpheres {
         }
     }
 
-    /// Spreads `value(body, marker)` (a vector per marker, scaled by $\Delta V_l/h^3$) into
+    /// Spreads `value(index, body, marker)` (a vector per marker, scaled by $\Delta V_l/h^3$) into
     /// `fields`: the three components in parallel, each marker by marker in a fixed order, so
     /// the sums do not depend on the thread count.
     fn spread(
         &self,
         grid: &Grid,
         fields: &mut [Field; 3],
-        value: impl Fn(&Body, usize) -> Vector3<f64> + Sync,
+        value: impl Fn(usize, &Body, usize) -> Vector3<f64> + Sync,
     ) {
         let scale = 1.0 / grid.cell_volume();
         fields.par_iter_mut().enumerate().for_each(|(c, field)| {
             let layout = grid.face_layout(c);
-            for body in &self.bodies {
+            for (k, body) in self.bodies.iter().enumerate() {
                 let markers = &self.marker_sets[body.markers].1;
                 for (l, r) in markers.offsets.iter().enumerate() {
-                    let v = value(body, l)[c] * markers.volume * scale;
+                    let v = value(k, body, l)[c] * markers.volume * scale;
                     Stencil::new(grid, &layout, c, &(body.centre + r)).spread(field, v);
                 }
             }
@@ -361,12 +370,24 @@ impl ImmersedForcing for ImmersedSpheres {
     }
 
     fn predict(&mut self, grid: &Grid, rhs: &mut [Field; 3]) {
-        self.spread(grid, rhs, |body, l| body.forces[l]);
+        self.spread(grid, rhs, |_, body, l| body.forces[l]);
     }
 
-    fn correct(&mut self, grid: &Grid, velocity: &mut [Field; 3], dt: f64, tau: f64) {
+    fn correct(
+        &mut self,
+        grid: &Grid,
+        velocity: &mut [Field; 3],
+        dt: f64,
+        tau: f64,
+        response: &mut dyn ViscousResponse,
+    ) {
         let layouts: [_; 3] = std::array::from_fn(|c| grid.face_layout(c));
         let (rho, g) = (self.fluid_density, self.gravity);
+        // The spheres with a given velocity are forced through the viscous solve's response
+        // (`consistent`), the free ones locally (`implicit`).
+        if self.bodies.iter().any(|b| b.free.is_none()) {
+            self.last_consistent = self.correct_consistently(grid, velocity, tau, response);
+        }
         let sets = &self.marker_sets;
         // A free sphere's inner weights (the markers stay put within the step) and the inner
         // momenta of the predicted field, which each iteration then carries forward.
@@ -385,14 +406,22 @@ impl ImmersedForcing for ImmersedSpheres {
                     .collect();
                 body.inner = inner_momentum(grid, field, &body.centre, body.radius);
             });
-        for _ in 0..self.settings.forcing_iterations {
-            let field = &*velocity;
-            self.bodies.par_iter_mut().for_each(|body| {
-                let markers = &sets[body.markers].1;
-                body.force_iteration(grid, &layouts, markers, field, (rho, g), dt, tau);
-            });
-            self.spread(grid, velocity, |body, l| tau * body.increments[l]);
-            fill_velocity_ghosts(grid, velocity);
+        if self.bodies.iter().any(|b| b.free.is_some()) {
+            for _ in 0..self.settings.forcing_iterations {
+                let field = &*velocity;
+                self.bodies
+                    .par_iter_mut()
+                    .filter(|body| body.free.is_some())
+                    .for_each(|body| {
+                        let markers = &sets[body.markers].1;
+                        body.force_iteration(grid, &layouts, markers, field, (rho, g), dt, tau);
+                    });
+                self.spread(grid, velocity, |_, body, l| match body.free {
+                    Some(_) => tau * body.increments[l],
+                    None => Vector3::zeros(),
+                });
+                fill_velocity_ghosts(grid, velocity);
+            }
         }
         let field = &*velocity;
         self.bodies.par_iter_mut().for_each(|body| {
@@ -479,6 +508,19 @@ mod tests {
     use crate::grid::Boundary;
     use crate::particles::Motion;
 
+    /// The viscous response of an inviscid fluid, $\Delta u = \tau\,\mathbf f$.
+    struct Inviscid(f64);
+
+    impl ViscousResponse for Inviscid {
+        fn respond(&mut self, force: &[Field; 3], response: &mut [Field; 3]) {
+            for (f, out) in force.iter().zip(response.iter_mut()) {
+                for (f, out) in f.data.iter().zip(out.data.iter_mut()) {
+                    *out = self.0 * f;
+                }
+            }
+        }
+    }
+
     #[test]
     fn markers_in_the_film_of_the_floor_or_of_a_neighbour_are_not_forced() {
         // d/h = 8 with h = 1: a sphere falling 0.2 h above the floor, a second at rest 0.3 h
@@ -523,7 +565,7 @@ mod tests {
         assert!(films[0] > films[1] && films[1] > 0, "{films:?}");
         assert_eq!(spheres.film_marker_count(), films[0] + films[1]);
         // The falling sphere forces the resting fluid at every marker but those in a film.
-        spheres.correct(&grid, &mut velocity, 0.01, 0.01);
+        spheres.correct(&grid, &mut velocity, 0.01, 0.01, &mut Inviscid(0.01));
         for (force, film) in spheres.bodies[0].forces.iter().zip(&expected[0]) {
             assert_eq!(*film, *force == Vector3::zeros(), "{force:?}");
         }

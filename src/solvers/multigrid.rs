@@ -190,6 +190,31 @@ impl Multigrid {
             &mut self.residuals[..],
         );
     }
+
+    /// One symmetric V-cycle (the post-smoother in the reverse order) from $x = 0$: a fixed
+    /// symmetric positive definite approximation $x \approx A^{-1}b$, whatever `settings` say.
+    pub fn symmetric_cycle_from_zero<O: MultigridOperator>(
+        &mut self,
+        operator: &O,
+        x: &mut Field,
+        b: &Field,
+    ) {
+        let settings = MultigridSettings {
+            symmetric: true,
+            ..self.settings
+        };
+        x.fill(0.0);
+        v_cycle(
+            operator,
+            &settings,
+            0,
+            x,
+            b,
+            &mut self.corrections[1..],
+            &mut self.rhs[1..],
+            &mut self.residuals[..],
+        );
+    }
 }
 
 /// The recursive V-cycle on `level`; the slices start at `level + 1` (corrections, rhs) and at

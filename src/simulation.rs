@@ -31,7 +31,7 @@ use crate::config::Case;
 use crate::dem::{ContactState, Dem, Lubricant, Lubrication, Overlap, DEFAULT_ROUGHNESS};
 use crate::fluid::{Both, FluidSolver, FluidState, MeanFlow, StepStats, UniformStream};
 use crate::grid::{Field, Grid};
-use crate::ibm::{ForcingState, ImmersedSpheres};
+use crate::ibm::{ForcingState, ForcingStats, ImmersedSpheres};
 use crate::particles::{advance, HydrodynamicLoad, Motion, Particle};
 use nalgebra::Vector3;
 use std::time::Instant;
@@ -81,6 +81,8 @@ pub struct CoupledStats {
     pub particle_seconds: f64,
     /// Contact sub-steps of the rigid-body update (0 without contacts).
     pub substeps: usize,
+    /// The immersed boundary's forcing solve (GMRES iterations and slip; zero without spheres).
+    pub forcing: ForcingStats,
 }
 
 impl Simulation {
@@ -246,6 +248,7 @@ impl Simulation {
                 fluid,
                 particle_seconds: 0.0,
                 substeps: 0,
+                forcing: ForcingStats::default(),
             };
         };
         let clock = Instant::now();
@@ -260,6 +263,7 @@ impl Simulation {
                 .step_forced(&mut self.state, dt, &mut Both(stream, ibm)),
             None => self.solver.step_forced(&mut self.state, dt, ibm),
         };
+        let forcing = ibm.last_consistent;
         let clock = Instant::now();
         self.loads = ibm.loads(dt, self.gravity);
         let grid = &self.solver.grid;
@@ -298,6 +302,7 @@ impl Simulation {
             fluid,
             particle_seconds: following + clock.elapsed().as_secs_f64(),
             substeps,
+            forcing,
         }
     }
 

@@ -330,9 +330,9 @@ const PARTICLE_CASES: &[(&str, &str, &str)] = &[
         "packing.species must have shares that sum to 1",
     ),
     (
-        "forcing iterations out of range",
-        "[ibm]\nforcing_iterations = 0\n[[particles]]\ndiameter = 0.008\ndensity = 1500.0\nposition = [0.012, 0.012, 0.016]",
-        "ibm.forcing_iterations must be in 1..=20",
+        "the withdrawn forcing iteration count",
+        "[ibm]\nforcing_iterations = 2\n[[particles]]\ndiameter = 0.008\ndensity = 1500.0\nposition = [0.012, 0.012, 0.016]",
+        "ibm.forcing_iterations is no longer an input: the forcing is solved each step to a slip tolerance",
     ),
 ];
 

@@ -300,10 +300,10 @@ fn a_checkpoint_that_cannot_be_taken_up_is_refused_with_why() {
 #[test]
 fn a_settling_column_paused_and_resumed_reaches_the_same_terminal_state() {
     // The arrested column of `settling_cases` (Y = 0.1, Ga = 10): its terminal monitor's window
-    // (at least 10 steps) spans the restart, which lands on the health check after half the
-    // steps (every 10 steps).
+    // (at least 10 steps, and the run's last) spans the restart, which lands on the health
+    // check (every 2 steps) after half the steps.
     let dir = tempfile::tempdir().unwrap();
-    let case = "kind = \"settling-column\"\n[settling]\ndensity_ratio = 2.0\ngalileo = 10.0\nyield_number = 0.1\nwidth = 4\nheight = 8\n[output]\nseries_every = 10\n";
+    let case = "kind = \"settling-column\"\n[settling]\ndensity_ratio = 2.0\ngalileo = 10.0\nyield_number = 0.1\nwidth = 4\nheight = 8\n[output]\nseries_every = 10\n[health]\nevery = 2\n";
     std::fs::write(dir.path().join("column.toml"), case).unwrap();
     let out = settle(&["run", "column.toml", "--out", "straight"], dir.path());
     assert_eq!(
@@ -316,7 +316,7 @@ fn a_settling_column_paused_and_resumed_reaches_the_same_terminal_state() {
     let steps = summary_without_wall_time(&straight)["run"]["steps"]
         .as_u64()
         .unwrap();
-    assert!(steps > 20, "it ended after {steps} steps");
+    assert!(steps > 10, "it ended after {steps} steps");
 
     let half = (steps / 2).to_string();
     let out = settle(

@@ -129,6 +129,11 @@ fn kinds_refuse_what_they_cannot_run() {
             "terminal must come with a kind",
         ),
         (
+            "a relaxation bound for a held sphere (withdrawn)",
+            towed(1.0).replace("[output]", "steps_per_relaxation = 20\n[output]"),
+            "towed.steps_per_relaxation is no longer an input: a held sphere's steady drag does not depend on the step",
+        ),
+        (
             "a landing for a column",
             base.replace("[output]", "release_height = 6.0\n[output]"),
             "settling.release_height must be given only with kind = \"settling-box\"",

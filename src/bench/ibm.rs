@@ -1,7 +1,7 @@
 //! `settle bench ibm`: the coupled step of resolved spheres settling between two walls, split
 //! into the fluid (advection, viscous solve, projection), the immersed boundary (spreading the
-//! force estimate, the multi-direct forcing with its interpolations and spreads, the inner
-//! momenta) and the particles (moving the markers, loads, rigid-body update).
+//! force estimate, the forcing's GMRES solve with its interpolations, spreads and V-cycles, the
+//! inner momenta) and the particles (moving the markers, loads, rigid-body update).
 //!
 //! $N$ spheres of $d = 1$ cm at 16 cells per diameter, $\rho_p = 1500$, $\rho_f = 1000$ kg/m³,
 //! $\mu = 0.1$ Pa s (Stokes settling velocity 2.7 cm/s, $Re \approx 3$), placed at random (seed 1)
@@ -36,6 +36,8 @@ pub struct IbmBench {
     pub pressure_cycles_per_step: f64,
     /// V-cycles of the three viscous component solves per step.
     pub viscous_cycles_per_step: f64,
+    /// Applications of the forcing's marker operator (GMRES iterations) per step.
+    pub forcing_iterations_per_step: f64,
 }
 
 /// The case of `particles` spheres (a perfect cube count keeps the box a power of two).
@@ -88,7 +90,7 @@ pub fn bench_ibm(particles: usize, steps: usize, warmup: usize) -> Result<IbmBen
         sim.step(dt_of(&sim));
     }
     let mut parts = [0.0; 3];
-    let mut cycles = [0usize; 2];
+    let mut cycles = [0usize; 3];
     let clock = Instant::now();
     for _ in 0..steps {
         let stats = sim.step(dt_of(&sim));
@@ -98,6 +100,7 @@ pub fn bench_ibm(particles: usize, steps: usize, warmup: usize) -> Result<IbmBen
         parts[2] += stats.particle_seconds;
         cycles[0] += stats.fluid.pressure.cycles;
         cycles[1] += stats.fluid.viscous.cycles;
+        cycles[2] += stats.forcing.iterations;
     }
     let seconds = clock.elapsed().as_secs_f64();
     let total: f64 = parts.iter().sum();
@@ -116,5 +119,6 @@ pub fn bench_ibm(particles: usize, steps: usize, warmup: usize) -> Result<IbmBen
         ns_per_marker_step: 1e9 * parts[1] / steps as f64 / markers as f64,
         pressure_cycles_per_step: cycles[0] as f64 / steps as f64,
         viscous_cycles_per_step: cycles[1] as f64 / steps as f64,
+        forcing_iterations_per_step: cycles[2] as f64 / steps as f64,
     })
 }

@@ -220,7 +220,7 @@ fn run_ibm(args: IbmArgs) -> Result<(), Failure> {
             .map_err(Failure::bad_input)?;
             if !args.json {
                 println!(
-                    "ibm {n} sphere(s), {m} markers, {c0}×{c1}×{c2} cells, {t} thread(s): {s:.3} s/step, {ns:.1} ns/cell/step, {pc:.1} pressure and {vc:.1} viscous V-cycles/step; fluid {p0:.1} %, IBM {p1:.1} % ({nm:.0} ns/marker/step), particles {p2:.2} %",
+                    "ibm {n} sphere(s), {m} markers, {c0}×{c1}×{c2} cells, {t} thread(s): {s:.3} s/step, {ns:.1} ns/cell/step, {pc:.1} pressure and {vc:.1} viscous V-cycles/step, {fi:.1} forcing iterations/step; fluid {p0:.1} %, IBM {p1:.1} % ({nm:.0} ns/marker/step), particles {p2:.2} %",
                     n = result.particles,
                     m = result.markers,
                     c0 = result.cells[0],
@@ -233,6 +233,7 @@ fn run_ibm(args: IbmArgs) -> Result<(), Failure> {
                     p1 = 100.0 * result.shares[1],
                     p2 = 100.0 * result.shares[2],
                     nm = result.ns_per_marker_step,
+                    fi = result.forcing_iterations_per_step,
                     pc = result.pressure_cycles_per_step,
                     vc = result.viscous_cycles_per_step,
                 );

@@ -191,7 +191,7 @@ impl Case {
                 max_divergence: Some(self.health.max_divergence),
             }),
             ibm: Some(RawIbm {
-                forcing_iterations: Some(self.ibm.forcing_iterations as i64),
+                forcing_iterations: None,
                 retraction: Some(self.ibm.retraction),
             }),
             stream: self.stream.map(|s| RawStream {

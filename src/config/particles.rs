@@ -134,20 +134,20 @@ fn ibm_settings(rules: &Rules, raw: Option<&RawIbm>) -> Result<IbmSettings, Case
     let Some(raw) = raw else {
         return Ok(defaults);
     };
-    let iterations = raw
-        .forcing_iterations
-        .unwrap_or(defaults.forcing_iterations as i64);
-    if !(1..=20).contains(&iterations) {
-        return Err(rules.invalid("ibm.forcing_iterations", "be in 1..=20", iterations));
+    if raw.forcing_iterations.is_some() {
+        return Err(CaseError::Withdrawn {
+            file: rules.file.into(),
+            key: "ibm.forcing_iterations".into(),
+            replacement: "the forcing is solved each step to a slip tolerance, consistently with \
+                          the viscous solve (issue 20); there is no iteration count to choose"
+                .into(),
+        });
     }
     let retraction = raw.retraction.unwrap_or(defaults.retraction);
     if !(retraction.is_finite() && (0.0..=0.5).contains(&retraction)) {
         return Err(rules.invalid("ibm.retraction", "be in [0, 0.5] grid cells", retraction));
     }
-    Ok(IbmSettings {
-        forcing_iterations: iterations as usize,
-        retraction,
-    })
+    Ok(IbmSettings { retraction })
 }
 
 fn particle(

@@ -170,6 +170,7 @@ pub struct RawSpecies {
 #[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct RawIbm {
+    /// Withdrawn (issue 20): read only to say so.
     pub forcing_iterations: Option<i64>,
     pub retraction: Option<f64>,
 }

@@ -1,4 +1,5 @@
-//! Multi-direct forcing of rigid spheres (Uhlmann 2005; Luo et al. 2007; Breugem 2012).
+//! Direct forcing of rigid spheres (Uhlmann 2005; Breugem 2012), consistent with the implicit
+//! viscous solve.
 //!
 //! Each sphere carries Lagrangian forces $\mathbf F_l$ [m/s²] at its markers
 //! $\mathbf X_l = \mathbf X + \mathbf r_l$, whose rigid-body velocity is
@@ -7,13 +8,12 @@
 //! 1. `predict`: the forces of the previous step, carried with the sphere, are spread into the
 //!    right-hand side, $\mathbf f^\text{est} = \sum_l \mathbf F_l\,\delta_h(\mathbf x - \mathbf X_l)
 //!    \,\Delta V_l$, so that a steady state does not depend on $\Delta t$;
-//! 2. `correct`, $N_s$ times: $\Delta\mathbf F_l = (\mathbf U_l^d - \mathbf U(\mathbf X_l))/\tau$
-//!    with $\mathbf U(\mathbf X_l)$ interpolated from the current velocity, $\mathbf F_l
-//!    \mathrel{+}= \Delta\mathbf F_l$, and $u \mathrel{+}= \tau\sum_l\Delta\mathbf F_l\,
-//!    \delta_h\,\Delta V_l$; then the inner momenta $\mathbf I$, $\mathbf L$ of the forced field.
-//!    A fixed or prescribed sphere's $\mathbf U_l^d$ is its given velocity; a free sphere's is
-//!    its end-of-step velocity, solved in each iteration with the load the iteration produces
-//!    (`implicit`), so the time step is not bound by the sphere's relaxation time.
+//! 2. `correct`, after the viscous solve: the correction $\Delta\mathbf F_l$ that, through the
+//!    viscous solve's own response to a force, brings every marker to $\mathbf U_l^d$
+//!    (`consistent`): a fixed or prescribed sphere's given velocity, a free sphere's end-of-step
+//!    velocity, solved with the load of the correction (`implicit`), so the step is bound
+//!    neither by the sphere's relaxation time nor by $\nu\Delta t/h^2$; then the inner momenta
+//!    $\mathbf I$, $\mathbf L$ of the forced field.
 //!
 //! A marker in the film of a wall or another sphere (`film`) is not forced, and carries no
 //! force. [`ImmersedSpheres::loads`] turns the forces and the change of the inner momenta into the
@@ -23,34 +23,29 @@
 mod consistent;
 
 use super::film::{FilmRule, Neighbour};
-use super::implicit::{ImplicitUpdate, InnerWeights, RigidBody};
+use super::implicit::RigidBody;
 use super::inner::inner_momentum;
 use super::markers::SphereMarkers;
 use super::moving_pressure::carry_pressure;
 use super::stencil::Stencil;
 use crate::fluid::{ImmersedForcing, ViscousResponse};
-use crate::grid::{fill_velocity_ghosts, Field, Grid};
+use crate::grid::{Field, Grid};
 use crate::particles::{minimum_image, HydrodynamicLoad, Motion, Particle};
 use consistent::Consistent;
-pub use consistent::ConsistentStats;
+pub use consistent::ForcingStats;
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
 /// Settings of the immersed boundary.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct IbmSettings {
-    /// $N_s$, forcing iterations per step.
-    pub forcing_iterations: usize,
     /// $r_d$, inward retraction of the markers in grid spacings.
     pub retraction: f64,
 }
 
 impl Default for IbmSettings {
     fn default() -> Self {
-        IbmSettings {
-            forcing_iterations: 2,
-            retraction: 0.3,
-        }
+        IbmSettings { retraction: 0.3 }
     }
 }
 
@@ -66,8 +61,6 @@ struct Body {
     angular_velocity: Vector3<f64>,
     /// $\mathbf F_l$ [m/s²].
     forces: Vec<Vector3<f64>>,
-    /// $\Delta\mathbf F_l$ of the current forcing iteration.
-    increments: Vec<Vector3<f64>>,
     /// Whether each marker lies in a film this step (and is not forced).
     film: Vec<bool>,
     /// $\mathbf I$, $\mathbf L$ of the last forced field, and of the one before.
@@ -76,13 +69,10 @@ struct Body {
     /// A free sphere's inertia and start-of-step state (taken from its particle every step).
     #[serde(skip)]
     free: Option<RigidBody>,
-    /// The markers' inner weights in this step (a free sphere's only).
-    #[serde(skip)]
-    inner_weights: Vec<InnerWeights>,
     /// How far the markers moved at the start of this step [m].
     #[serde(skip)]
     displacement: Vector3<f64>,
-    /// Which components of each marker a forcing iteration forces (1) or not (0): a work array.
+    /// Which components of each marker the forcing forces (1) or not (0): a work array.
     #[serde(skip)]
     forced: Vec<Vector3<f64>>,
     /// The contacts' and lubrication's mean force and torque on the sphere over the last step
@@ -144,7 +134,7 @@ pub struct ImmersedSpheres {
     film: FilmRule,
     /// Work of the forcing consistent with the viscous solve, and what its last call did.
     consistent: Consistent,
-    pub last_consistent: ConsistentStats,
+    pub last_consistent: ForcingStats,
 }
 
 impl ImmersedSpheres {
@@ -181,12 +171,10 @@ impl ImmersedSpheres {
                     velocity: p.velocity,
                     angular_velocity: p.angular_velocity,
                     forces: vec![Vector3::zeros(); count],
-                    increments: vec![Vector3::zeros(); count],
                     film: vec![false; count],
                     inner,
                     inner_before: inner,
                     free: Body::free_state(p),
-                    inner_weights: Vec::new(),
                     displacement: Vector3::zeros(),
                     forced: Vec::new(),
                     contact: (Vector3::zeros(), Vector3::zeros()),
@@ -201,7 +189,7 @@ impl ImmersedSpheres {
             bodies,
             film: FilmRule::new(grid),
             consistent: Consistent::default(),
-            last_consistent: ConsistentStats::default(),
+            last_consistent: ForcingStats::default(),
         };
         spheres.mark_films();
         spheres
@@ -381,124 +369,11 @@ impl ImmersedForcing for ImmersedSpheres {
         tau: f64,
         response: &mut dyn ViscousResponse,
     ) {
-        let layouts: [_; 3] = std::array::from_fn(|c| grid.face_layout(c));
-        let (rho, g) = (self.fluid_density, self.gravity);
-        // The spheres with a given velocity are forced through the viscous solve's response
-        // (`consistent`), the free ones locally (`implicit`).
-        if self.bodies.iter().any(|b| b.free.is_none()) {
-            self.last_consistent = self.correct_consistently(grid, velocity, tau, response);
-        }
-        let sets = &self.marker_sets;
-        // A free sphere's inner weights (the markers stay put within the step) and the inner
-        // momenta of the predicted field, which each iteration then carries forward.
-        let field = &*velocity;
-        self.bodies
-            .par_iter_mut()
-            .filter(|body| body.free.is_some())
-            .for_each(|body| {
-                let offsets = &sets[body.markers].1.offsets;
-                body.inner_weights = offsets
-                    .iter()
-                    .map(|r| {
-                        let point = body.centre + r;
-                        InnerWeights::new(grid, &layouts, &point, &body.centre, body.radius)
-                    })
-                    .collect();
-                body.inner = inner_momentum(grid, field, &body.centre, body.radius);
-            });
-        if self.bodies.iter().any(|b| b.free.is_some()) {
-            for _ in 0..self.settings.forcing_iterations {
-                let field = &*velocity;
-                self.bodies
-                    .par_iter_mut()
-                    .filter(|body| body.free.is_some())
-                    .for_each(|body| {
-                        let markers = &sets[body.markers].1;
-                        body.force_iteration(grid, &layouts, markers, field, (rho, g), dt, tau);
-                    });
-                self.spread(grid, velocity, |_, body, l| match body.free {
-                    Some(_) => tau * body.increments[l],
-                    None => Vector3::zeros(),
-                });
-                fill_velocity_ghosts(grid, velocity);
-            }
-        }
+        self.last_consistent = self.correct_consistently(grid, velocity, dt, tau, response);
         let field = &*velocity;
         self.bodies.par_iter_mut().for_each(|body| {
             body.inner = inner_momentum(grid, field, &body.centre, body.radius);
         });
-    }
-}
-
-impl Body {
-    /// One forcing iteration on the markers of this sphere in `field`: the increments
-    /// $\Delta\mathbf F_l$ towards the rigid-body velocity (a free sphere's solved with them,
-    /// see `implicit`), added to the forces, and a free sphere's inner momenta carried forward
-    /// by them. `fluid` is $(\rho_f, \mathbf g)$.
-    #[allow(clippy::too_many_arguments)]
-    fn force_iteration(
-        &mut self,
-        grid: &Grid,
-        layouts: &[crate::grid::Layout; 3],
-        markers: &SphereMarkers,
-        field: &[Field; 3],
-        fluid: (f64, Vector3<f64>),
-        dt: f64,
-        tau: f64,
-    ) {
-        let (rho, g) = fluid;
-        // Ũ_l into `increments`, and which components are forced: none in a film, and none
-        // whose kernel holds no fluid node (a marker pushed into a wall).
-        let mut forced = std::mem::take(&mut self.forced);
-        forced.clear();
-        forced.resize(markers.offsets.len(), Vector3::zeros());
-        for (l, r) in markers.offsets.iter().enumerate() {
-            if self.film[l] {
-                self.increments[l] = Vector3::zeros();
-                continue;
-            }
-            let point = self.centre + r;
-            for c in 0..3 {
-                let stencil = Stencil::new(grid, &layouts[c], c, &point);
-                if !stencil.is_empty() {
-                    forced[l][c] = 1.0;
-                    self.increments[l][c] = stencil.interpolate(&field[c]);
-                } else {
-                    self.increments[l][c] = 0.0;
-                }
-            }
-        }
-        let (velocity, angular_velocity) = match &self.free {
-            None => (self.velocity, self.angular_velocity),
-            Some(rigid) => {
-                let load = self.load(markers, self.inner, rho, dt, g);
-                let marker_mass = rho * markers.volume;
-                let (force, torque) = (load.force + self.contact.0, load.torque + self.contact.1);
-                let mut update = ImplicitUpdate::new(rigid, force, torque, g, dt, tau, marker_mass);
-                for (l, r) in markers.offsets.iter().enumerate() {
-                    update.add_marker(r, &self.increments[l], &forced[l], &self.inner_weights[l]);
-                }
-                update
-                    .solve()
-                    .unwrap_or((rigid.velocity, rigid.angular_velocity))
-            }
-        };
-        let free = self.free.is_some();
-        for (l, r) in markers.offsets.iter().enumerate() {
-            let wanted = velocity + angular_velocity.cross(r);
-            let shortfall = (wanted - self.increments[l]).component_mul(&forced[l]);
-            self.increments[l] = shortfall / tau;
-            self.forces[l] += self.increments[l];
-            if free {
-                let weights = &self.inner_weights[l];
-                self.inner.0 += markers.volume * weights.momentum.component_mul(&shortfall);
-                for c in 0..3 {
-                    let e = Vector3::from_fn(|a, _| if a == c { 1.0 } else { 0.0 });
-                    self.inner.1 += markers.volume * shortfall[c] * weights.moment[c].cross(&e);
-                }
-            }
-        }
-        self.forced = forced;
     }
 }
 

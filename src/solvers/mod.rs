@@ -6,10 +6,12 @@
 //! equation ($\sigma = 0$) and the Newtonian implicit viscous (Helmholtz) solve; `diffusion` the
 //! variable-coefficient operator $\sigma x - \nabla\cdot(k\nabla x)$ whose V-cycles
 //! precondition the conjugate-gradient solve (`conjugate_gradient`) of the coupled
-//! variable-viscosity problem.
+//! variable-viscosity problem. `gmres` solves the small nonsymmetric systems on the immersed
+//! boundary's markers.
 
 mod conjugate_gradient;
 mod diffusion;
+mod gmres;
 mod hierarchy;
 mod multigrid;
 mod stencil;
@@ -17,6 +19,7 @@ mod transfer;
 
 pub use conjugate_gradient::{conjugate_gradient, max_abs, KrylovSystem, KrylovWork};
 pub use diffusion::DiffusionOperator;
+pub use gmres::{gmres, GmresSettings, GmresStats};
 pub use hierarchy::coarsening_sequence;
 pub use multigrid::{Multigrid, MultigridOperator, MultigridSettings, SolveStats, SweepOrder};
 pub use stencil::{AxisBc, StencilOperator, WALL_SOURCE_FACTOR};

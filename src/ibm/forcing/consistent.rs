@@ -1,208 +1,200 @@
-//! The forcing of the spheres whose velocity is given, consistent with the implicit viscous
-//! solve: a Schur complement on the marker forces (Taira & Colonius 2007; Kallemov et al. 2016),
-//! solved by conjugate gradients.
+//! The forcing consistent with the implicit viscous solve: the marker forces of all spheres, and
+//! the end-of-step velocities of the free ones, from one linear system (a Schur complement on
+//! the marker forces; Taira & Colonius 2007, Kallemov et al. 2016), solved by GMRES.
 //!
 //! The viscous solve gives $u^* = H^{-1}(\mathbf b + \mathcal S\mathbf F)$, with
-//! $H = \sigma - \nu\nabla_h^2$, $\sigma = \alpha_0/\Delta t = 1/\tau$, $\mathcal S$ the spreading
-//! and $\mathbf F$ the carried marker forces. A change $\Delta\mathbf F$ changes the predictor by
-//! $H^{-1}\mathcal S\,\Delta\mathbf F$, so the markers move with their sphere,
-//! $\mathcal J u = \mathbf U^d$ ($\mathcal J$ the interpolation), when
+//! $H = \sigma - \nabla\cdot\nu\nabla$, $\sigma = \alpha_0/\Delta t = 1/\tau$, $\mathcal S$ the
+//! spreading and $\mathbf F$ the carried marker forces. A change $\Delta\mathbf F$ changes the
+//! predictor by $\mathbf w = H^{-1}\mathcal S\,\Delta\mathbf F$, so the markers move with their
+//! sphere, $\mathcal J u = \mathbf U + \boldsymbol\Omega\times\mathbf r_l$ ($\mathcal J$ the
+//! interpolation), when
 //!
-//! $$\mathcal A\,\mathbf y \equiv \mathcal J\,\sigma H^{-1}\mathcal S\,\mathbf y
-//!   = \mathbf U^d - \mathcal J u^*, \qquad \mathbf y = \tau\,\Delta\mathbf F.$$
+//! $$\mathcal A\,\mathbf y - R\,\delta\mathbf q(\mathbf y) = R\,\mathbf q_b - \mathcal J u^*,
+//!   \qquad \mathcal A = \mathcal J\,\sigma H^{-1}\mathcal S, \quad
+//!   \mathbf y = \tau\,\Delta\mathbf F,$$
 //!
-//! $\mathcal S = \mathcal J^{\mathsf T}\,\Delta V_l/h^3$ and $H$ is symmetric positive definite,
-//! so $\mathcal A$ is symmetric positive definite in the inner product weighted by the marker
-//! volumes $\Delta V_l$, over the components a marker forces (none in a film). Conjugate gradients
-//! solve it from $\mathbf y = 0$ (the carried forces are the initial guess), with $H^{-1}$ one
-//! symmetric V-cycle from zero ([`ViscousResponse`]); each iteration adds its response
-//! $\alpha_k\,\sigma H^{-1}\mathcal S\,\mathbf p_k$ to the velocity, so the predictor is corrected
-//! along with $\mathbf y$. What the V-cycle leaves of $H^{-1}$ the next step's viscous solve,
-//! with the updated forces, takes up.
+//! with $R\,\mathbf q = \mathbf U + \boldsymbol\Omega\times\mathbf r_l$ at each marker, over the
+//! components a marker forces (none in a film, none whose kernel holds no fluid node). A held,
+//! towed or prescribed sphere has its given $\mathbf q_b$ and $\delta\mathbf q = 0$; a free
+//! sphere its ballistic velocity $\mathbf q_b$ and the change $\delta\mathbf q = -Q\mathbf y$
+//! that the correction's load makes of it (`implicit`), so its velocity is solved with its
+//! forcing and the step has no relaxation-time bound. $\mathcal S = \mathcal J^{\mathsf T}
+//! \Delta V_l/h^3$ and $H$ is symmetric positive definite, so $\mathcal A$ alone is symmetric
+//! positive definite in the inner product weighted by the marker volumes; $RQ$ (rank six per
+//! free sphere) is not symmetric, hence GMRES, in that inner product, from $\mathbf y = 0$ (the
+//! carried forces are the initial guess). $H^{-1}$ is one symmetric V-cycle from zero
+//! ([`ViscousResponse`]): what it leaves of the exact response, the next step's viscous solve
+//! with the updated forces takes up.
 //!
-//! As $\nu\Delta t/h^2 \to 0$, $\sigma H^{-1} \to 1$ and this is the multi-direct forcing
-//! (`forcing`) solved to convergence. As $\nu\Delta t/h^2$ grows, the local correction
+//! As $\nu\Delta t/h^2 \to 0$, $\sigma H^{-1} \to 1$ and this is the multi-direct forcing of
+//! Breugem (2012) solved to convergence. As $\nu\Delta t/h^2$ grows, a local correction
 //! $\tau\,\Delta\mathbf F$ overstates what the solve makes of a force ($\sigma H^{-1}$ shrinks a
-//! kernel-wide force by $\sim(1 + \nu\Delta t/h^2)^{-1}$): carried from step to step, the local
+//! kernel-wide force by $\sim(1 + \nu\Delta t/h^2)^{-1}$): carried from step to step, a local
 //! forcing still reaches the steady no-slip state, but over a number of steps that grows like
-//! $\nu\Delta t/h^2$. Here a step reaches it.
+//! $\nu\Delta t/h^2$ (Zick & Homsy at νΔt/h² = 2: 15 429 steps, against 637 here). Here each step
+//! holds the slip to `SLIP_TOLERANCE`.
 
 use super::{Body, ImmersedSpheres};
 use crate::fluid::ViscousResponse;
 use crate::grid::{fill_velocity_ghosts, Field, Grid, Layout};
+use crate::ibm::inner::inner_momentum;
 use crate::ibm::stencil::Stencil;
+use crate::solvers::{gmres, GmresSettings, GmresStats};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
-/// Slip left at the markers, as a fraction of the largest fluid or sphere speed.
-pub const SLIP_TOLERANCE: f64 = 1e-4;
-/// Most conjugate-gradient iterations per step.
-pub const MAX_ITERATIONS: usize = 30;
+/// Slip left at the markers (volume-weighted root mean square), as a fraction of the largest
+/// fluid or sphere speed, or of the slip before the correction, whichever is larger.
+pub const SLIP_TOLERANCE: f64 = 1e-6;
+pub const SLIP_REDUCTION: f64 = 1e-2;
+/// Most applications of the marker operator per step.
+pub const MAX_ITERATIONS: usize = 12;
 
-/// The work of one consistent correction.
+/// Work fields of the consistent forcing: $\mathcal S\mathbf p$ and $\sigma H^{-1}\mathcal S
+/// \mathbf p$ on the grid.
 #[derive(Debug, Clone, Default)]
 pub struct Consistent {
-    /// $\mathcal S\mathbf p$ and $\sigma H^{-1}\mathcal S\mathbf p$ on the grid.
     spread: Option<[Field; 3]>,
     response: Option<[Field; 3]>,
 }
 
-/// What one consistent correction did.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct ConsistentStats {
-    pub iterations: usize,
-    /// Largest slip at a forced marker component before and after [m/s].
-    pub initial_slip: f64,
-    pub final_slip: f64,
-}
+/// What one step's forcing did: GMRES iterations, and the root-mean-square slip at the forced
+/// marker components before and after [m/s].
+pub type ForcingStats = GmresStats;
 
-/// Per marker of one body: search direction, residual, $\mathcal A\mathbf p$, the solution.
-#[derive(Debug, Clone, Default)]
-struct MarkerVectors {
-    direction: Vec<Vector3<f64>>,
-    residual: Vec<Vector3<f64>>,
-    applied: Vec<Vector3<f64>>,
-    solution: Vec<Vector3<f64>>,
+/// One sphere's part of the system.
+struct BodyRows {
+    /// Index of its first unknown in the flat vector (three per marker).
+    offset: usize,
+    /// The velocity its markers are driven to without a correction, $\mathbf q_b$.
+    target: (Vector3<f64>, Vector3<f64>),
 }
 
 impl ImmersedSpheres {
-    /// Corrects `velocity` so that the markers of every sphere with a given velocity move with
-    /// it, through the viscous solve's `response`; the free spheres are left alone.
+    /// Corrects `velocity` (ghosts filled on entry and exit) through the viscous solve's
+    /// `response` so that every sphere's markers move with it, a free sphere at its end-of-step
+    /// velocity; adds the corrections to the marker forces.
     pub(super) fn correct_consistently(
         &mut self,
         grid: &Grid,
         velocity: &mut [Field; 3],
+        dt: f64,
         tau: f64,
         response: &mut dyn ViscousResponse,
-    ) -> ConsistentStats {
+    ) -> ForcingStats {
         let layouts: [Layout; 3] = std::array::from_fn(|c| grid.face_layout(c));
-        let given = |b: &Body| b.free.is_none();
+        let (rho, g) = (self.fluid_density, self.gravity);
         let sets = &self.marker_sets;
         let field = &*velocity;
-        // r = m ⊙ (U^d − J u*), and the forced components m.
-        let mut vectors: Vec<MarkerVectors> = self
+        // The forced components, q_b, and r = m ⊙ (R q_b − J u*), sphere by sphere.
+        let setup: Vec<(Vec<f64>, (Vector3<f64>, Vector3<f64>))> = self
             .bodies
             .par_iter_mut()
             .map(|body| {
-                if !given(body) {
-                    return MarkerVectors::default();
-                }
-                let offsets = &sets[body.markers].1.offsets;
+                let markers = &sets[body.markers].1;
+                body.inner = inner_momentum(grid, field, &body.centre, body.radius);
+                let target = match &body.free {
+                    None => (body.velocity, body.angular_velocity),
+                    Some(rigid) => {
+                        let load = body.load(markers, body.inner, rho, dt, g);
+                        let (force, torque) =
+                            (load.force + body.contact.0, load.torque + body.contact.1);
+                        rigid.ballistic(force, torque, g, dt)
+                    }
+                };
                 let mut forced = std::mem::take(&mut body.forced);
                 forced.clear();
-                let residual = offsets
-                    .iter()
-                    .enumerate()
-                    .map(|(l, r)| {
-                        let mut slip = Vector3::zeros();
-                        let mut mask = Vector3::zeros();
-                        if !body.film[l] {
-                            let point = body.centre + r;
-                            let wanted = body.velocity + body.angular_velocity.cross(r);
-                            for c in 0..3 {
-                                let stencil = Stencil::new(grid, &layouts[c], c, &point);
-                                if !stencil.is_empty() {
-                                    mask[c] = 1.0;
-                                    slip[c] = wanted[c] - stencil.interpolate(&field[c]);
-                                }
-                            }
-                        }
-                        forced.push(mask);
-                        slip
-                    })
-                    .collect::<Vec<_>>();
-                body.forced = forced;
-                let zeros = vec![Vector3::zeros(); residual.len()];
-                MarkerVectors {
-                    direction: residual.clone(),
-                    applied: zeros.clone(),
-                    solution: zeros,
-                    residual,
+                let mut rhs = Vec::with_capacity(3 * markers.offsets.len());
+                for (l, r) in markers.offsets.iter().enumerate() {
+                    let mut mask = Vector3::zeros();
+                    let point = body.centre + r;
+                    let wanted = target.0 + target.1.cross(r);
+                    for c in 0..3 {
+                        let stencil = Stencil::new(grid, &layouts[c], c, &point);
+                        let slip = if body.film[l] || stencil.is_empty() {
+                            0.0
+                        } else {
+                            mask[c] = 1.0;
+                            wanted[c] - stencil.interpolate(&field[c])
+                        };
+                        rhs.push(slip);
+                    }
+                    forced.push(mask);
                 }
+                body.forced = forced;
+                (rhs, target)
             })
             .collect();
+        let mut rows = Vec::with_capacity(setup.len());
+        let mut rhs = Vec::new();
+        let mut weights = Vec::new();
+        for (body, (body_rhs, target)) in self.bodies.iter().zip(setup) {
+            rows.push(BodyRows {
+                offset: rhs.len(),
+                target,
+            });
+            let volume = sets[body.markers].1.volume;
+            weights.extend(std::iter::repeat(volume).take(body_rhs.len()));
+            rhs.extend(body_rhs);
+        }
+        let total: f64 = weights.iter().sum();
+        weights.iter_mut().for_each(|w| *w /= total);
         let speed = self
             .bodies
             .iter()
-            .filter(|b| given(b))
-            .map(|b| b.velocity.norm() + b.angular_velocity.norm() * b.radius)
+            .zip(&rows)
+            .map(|(b, row)| row.target.0.norm() + row.target.1.norm() * b.radius)
             .fold(largest(velocity), f64::max);
-        let tolerance = SLIP_TOLERANCE * speed;
-        let initial_slip = self.largest_slip(&vectors);
-        let mut stats = ConsistentStats {
-            iterations: 0,
-            initial_slip,
-            final_slip: initial_slip,
-        };
-        if initial_slip <= tolerance {
-            return stats;
-        }
+
         let zero = || std::array::from_fn(|_| Field::zeros(grid.cells));
         let mut spread = self.consistent.spread.take().unwrap_or_else(zero);
         let mut answer = self.consistent.response.take().unwrap_or_else(zero);
-        let mut rho = self.weighted_dot(&vectors, |v| (&v.residual, &v.residual));
-        while stats.iterations < MAX_ITERATIONS && stats.final_slip > tolerance {
-            // A p = m ⊙ J σ H⁻¹ S p.
+        let this = &*self;
+        let apply = |p: &[f64], out: &mut [f64]| {
             for f in spread.iter_mut() {
                 f.fill(0.0);
             }
-            self.spread(grid, &mut spread, |k, _, l| {
-                vectors[k].direction.get(l).copied().unwrap_or_default()
+            this.spread(grid, &mut spread, |k, _, l| {
+                let n = rows[k].offset + 3 * l;
+                Vector3::new(p[n], p[n + 1], p[n + 2])
             });
             response.respond(&spread, &mut answer);
-            let sigma = 1.0 / tau;
             for f in answer.iter_mut() {
-                f.data.iter_mut().for_each(|v| *v *= sigma);
+                f.data.iter_mut().for_each(|v| *v /= tau);
             }
             let reply = &answer;
-            self.bodies
+            let parts: Vec<Vec<f64>> = this
+                .bodies
                 .par_iter()
-                .zip(vectors.par_iter_mut())
-                .filter(|(body, _)| given(body))
-                .for_each(|(body, v)| {
-                    let offsets = &sets[body.markers].1.offsets;
-                    for (l, r) in offsets.iter().enumerate() {
-                        let point = body.centre + r;
-                        v.applied[l] = Vector3::from_fn(|c, _| {
-                            if body.forced[l][c] == 0.0 {
-                                0.0
-                            } else {
-                                Stencil::new(grid, &layouts[c], c, &point).interpolate(&reply[c])
-                            }
-                        });
-                    }
-                });
-            let curvature = self.weighted_dot(&vectors, |v| (&v.direction, &v.applied));
-            if curvature <= 0.0 {
-                break;
+                .zip(&rows)
+                .map(|(body, row)| {
+                    let markers = &this.marker_sets[body.markers].1;
+                    let y = &p[row.offset..row.offset + 3 * markers.offsets.len()];
+                    this.apply_rows(grid, &layouts, body, markers, y, reply, (rho, dt, tau))
+                })
+                .collect();
+            for (row, part) in rows.iter().zip(parts) {
+                out[row.offset..row.offset + part.len()].copy_from_slice(&part);
             }
-            let alpha = rho / curvature;
-            for v in vectors.iter_mut() {
-                for l in 0..v.residual.len() {
-                    v.solution[l] += alpha * v.direction[l];
-                    v.residual[l] -= alpha * v.applied[l];
-                }
-            }
+        };
+        let initial: f64 = rhs.iter().zip(&weights).map(|(r, w)| w * r * r).sum();
+        let settings = GmresSettings {
+            tolerance: (SLIP_TOLERANCE * speed).max(SLIP_REDUCTION * initial.sqrt()),
+            max_iterations: MAX_ITERATIONS,
+            restart: MAX_ITERATIONS,
+        };
+        let (y, stats) = gmres(apply, &rhs, &weights, settings);
+        if stats.iterations > 0 {
+            // The last application was to y: `answer` is its response σH⁻¹S y.
             for (u, w) in velocity.iter_mut().zip(&answer) {
-                for (a, b) in u.data.iter_mut().zip(&w.data) {
-                    *a += alpha * b;
-                }
+                u.data.iter_mut().zip(&w.data).for_each(|(u, w)| *u += w);
             }
-            let rho_next = self.weighted_dot(&vectors, |v| (&v.residual, &v.residual));
-            let beta = rho_next / rho;
-            rho = rho_next;
-            for v in vectors.iter_mut() {
-                for l in 0..v.residual.len() {
-                    v.direction[l] = v.residual[l] + beta * v.direction[l];
+            fill_velocity_ghosts(grid, velocity);
+            for (body, row) in self.bodies.iter_mut().zip(&rows) {
+                for (l, force) in body.forces.iter_mut().enumerate() {
+                    let n = row.offset + 3 * l;
+                    *force += Vector3::new(y[n], y[n + 1], y[n + 2]) / tau;
                 }
-            }
-            stats.iterations += 1;
-            stats.final_slip = self.largest_slip(&vectors);
-        }
-        fill_velocity_ghosts(grid, velocity);
-        for (body, v) in self.bodies.iter_mut().zip(&vectors) {
-            for (force, y) in body.forces.iter_mut().zip(&v.solution) {
-                *force += y / tau;
             }
         }
         self.consistent.spread = Some(spread);
@@ -210,30 +202,52 @@ impl ImmersedSpheres {
         stats
     }
 
-    /// $\sum_l \Delta V_l\,\mathbf a_l\cdot\mathbf b_l$ over all given spheres, in their order.
-    fn weighted_dot(
+    /// $(K\mathbf p)_l = m_l\odot\big(\mathcal J\mathbf w - R\,\delta\mathbf q\big)_l$ on the
+    /// markers of `body`, for its part `y` of $\mathbf p$ and the response `reply`
+    /// $= \mathbf w = \sigma H^{-1}\mathcal S\mathbf p$; `step` is $(\rho_f, \Delta t, \tau)$.
+    #[allow(clippy::too_many_arguments)]
+    fn apply_rows(
         &self,
-        vectors: &[MarkerVectors],
-        pick: impl Fn(&MarkerVectors) -> (&Vec<Vector3<f64>>, &Vec<Vector3<f64>>),
-    ) -> f64 {
-        self.bodies
-            .iter()
-            .zip(vectors)
-            .map(|(body, v)| {
-                let (a, b) = pick(v);
-                let volume = self.marker_sets[body.markers].1.volume;
-                volume * a.iter().zip(b).map(|(x, y)| x.dot(y)).sum::<f64>()
-            })
-            .sum()
-    }
-
-    /// The largest residual component over all markers.
-    fn largest_slip(&self, vectors: &[MarkerVectors]) -> f64 {
-        vectors
-            .iter()
-            .flat_map(|v| v.residual.iter())
-            .map(|r| r.amax())
-            .fold(0.0, f64::max)
+        grid: &Grid,
+        layouts: &[Layout; 3],
+        body: &Body,
+        markers: &crate::ibm::SphereMarkers,
+        y: &[f64],
+        reply: &[Field; 3],
+        step: (f64, f64, f64),
+    ) -> Vec<f64> {
+        let (rho, dt, tau) = step;
+        let marker = |l: usize| Vector3::new(y[3 * l], y[3 * l + 1], y[3 * l + 2]);
+        let (change, spin) = match &body.free {
+            None => (Vector3::zeros(), Vector3::zeros()),
+            Some(rigid) => {
+                let (mut sum, mut moment) = (Vector3::zeros(), Vector3::zeros());
+                for (l, r) in markers.offsets.iter().enumerate() {
+                    sum += marker(l);
+                    moment += r.cross(&marker(l));
+                }
+                let (inner, inner_moment) = inner_momentum(grid, reply, &body.centre, body.radius);
+                let scale = rho * markers.volume / tau;
+                let load = (
+                    -scale * sum + rho * inner / dt,
+                    -scale * moment + rho * inner_moment / dt,
+                );
+                rigid.response(load, dt)
+            }
+        };
+        let mut out = Vec::with_capacity(y.len());
+        for (l, r) in markers.offsets.iter().enumerate() {
+            let point = body.centre + r;
+            let moved = change + spin.cross(r);
+            for c in 0..3 {
+                out.push(if body.forced[l][c] == 0.0 {
+                    0.0
+                } else {
+                    Stencil::new(grid, &layouts[c], c, &point).interpolate(&reply[c]) - moved[c]
+                });
+            }
+        }
+        out
     }
 }
 

@@ -38,8 +38,8 @@ use crate::grid::{
 use crate::parallel::{for_each_point, SharedMut};
 use crate::rheology::{Rheology, ViscosityLaw};
 use crate::solvers::{
-    conjugate_gradient, max_abs, AxisBc, DiffusionOperator, KrylovSystem, KrylovWork, Multigrid,
-    MultigridSettings, SolveStats,
+    conjugate_gradient, max_abs, symmetric_cycles_from_zero, AxisBc, DiffusionOperator,
+    KrylovSystem, KrylovWork, Multigrid, MultigridSettings, SolveStats,
 };
 
 /// Operators, preconditioners and work arrays of the coupled solve.
@@ -249,14 +249,7 @@ impl CoupledViscous {
 /// equivalent to the coupled $H^{-1}$ at any viscosity contrast.
 impl ViscousResponse for CoupledViscous {
     fn respond(&mut self, force: &[Field; 3], response: &mut [Field; 3]) {
-        for ((multigrid, operator), (f, out)) in self
-            .multigrid
-            .iter_mut()
-            .zip(&self.preconditioners)
-            .zip(force.iter().zip(response.iter_mut()))
-        {
-            multigrid.symmetric_cycle_from_zero(operator, out, f);
-        }
+        symmetric_cycles_from_zero(&mut self.multigrid, &self.preconditioners, force, response);
     }
 }
 

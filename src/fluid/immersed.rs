@@ -4,12 +4,12 @@
 //! $\frac{\alpha_0 u^* + \dots}{\Delta t} = \dots + \mathbf f^\text{est}$ and the projection that
 //! follows, a direct-forcing method acts twice: it adds an estimate $\mathbf f^\text{est}$ of its
 //! force density to the right-hand side before the viscous solve (`predict`), and it corrects
-//! the predictor, $u^{**} = u^* + \tau\,\Delta\mathbf f$ with $\tau = \Delta t/\alpha_0$, so that
-//! the velocity at its markers is the prescribed one (`correct`). The projection then acts on
-//! $u^{**}$. Where the viscous solve can say how it would have answered a force,
-//! $\Delta u = H^{-1}\Delta\mathbf f$ with $H = \alpha_0/\Delta t - \nu\nabla_h^2$
-//! ([`ViscousResponse`]), the correction can use that answer instead of the local
-//! $\tau\,\Delta\mathbf f$, which is good only while $\nu\Delta t/h^2 \ll 1$.
+//! the predictor by what the viscous solve would have made of the missing force,
+//! $u^{**} = u^* + H^{-1}\Delta\mathbf f$ with $H = \alpha_0/\Delta t - \nabla\cdot\nu\nabla$
+//! ([`ViscousResponse`]), so that the velocity at its markers is the prescribed one
+//! (`correct`). The projection then acts on $u^{**}$. (The local correction
+//! $\tau\,\Delta\mathbf f$, $\tau = \Delta t/\alpha_0$, is the limit $\nu\Delta t/h^2 \to 0$;
+//! a fringe, which damps towards a given velocity, uses it.)
 
 use crate::grid::{Field, Grid};
 
@@ -37,7 +37,7 @@ pub trait ViscousResponse {
     /// Writes into `response` [m/s] an approximation of $H^{-1}\mathbf f$ for the force density
     /// `force` [m/s²], with homogeneous boundary values: a fixed symmetric positive definite
     /// operator (the same `force` always gives the same `response`, and the operator is
-    /// symmetric), so that a conjugate-gradient iteration may be built on it.
+    /// symmetric), so that a Krylov iteration may be built on it.
     fn respond(&mut self, force: &[Field; 3], response: &mut [Field; 3]);
 }
 

@@ -10,7 +10,8 @@
 use super::ViscousResponse;
 use crate::grid::{Boundary, Centring, Field, Grid};
 use crate::solvers::{
-    AxisBc, Multigrid, MultigridSettings, SolveStats, StencilOperator, WALL_SOURCE_FACTOR,
+    symmetric_cycles_from_zero, AxisBc, Multigrid, MultigridSettings, SolveStats, StencilOperator,
+    WALL_SOURCE_FACTOR,
 };
 
 /// The three component operators and their workspaces.
@@ -84,14 +85,7 @@ impl Viscous {
 /// (its $\sigma$): within about a tenth of $H^{-1}\mathbf f$.
 impl ViscousResponse for Viscous {
     fn respond(&mut self, force: &[Field; 3], response: &mut [Field; 3]) {
-        for ((multigrid, operator), (f, out)) in self
-            .multigrid
-            .iter_mut()
-            .zip(&self.operators)
-            .zip(force.iter().zip(response.iter_mut()))
-        {
-            multigrid.symmetric_cycle_from_zero(operator, out, f);
-        }
+        symmetric_cycles_from_zero(&mut self.multigrid, &self.operators, force, response);
     }
 }
 

@@ -21,6 +21,9 @@ pub use conjugate_gradient::{conjugate_gradient, max_abs, KrylovSystem, KrylovWo
 pub use diffusion::DiffusionOperator;
 pub use gmres::{gmres, GmresSettings, GmresStats};
 pub use hierarchy::coarsening_sequence;
-pub use multigrid::{Multigrid, MultigridOperator, MultigridSettings, SolveStats, SweepOrder};
+pub use multigrid::{
+    symmetric_cycles_from_zero, Multigrid, MultigridOperator, MultigridSettings, SolveStats,
+    SweepOrder,
+};
 pub use stencil::{AxisBc, StencilOperator, WALL_SOURCE_FACTOR};
 pub use transfer::AxisTransfer;

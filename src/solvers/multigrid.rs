@@ -217,6 +217,23 @@ impl Multigrid {
     }
 }
 
+/// One symmetric V-cycle from zero per velocity component, `out[c]` ≈ `operators[c]`⁻¹ `b[c]`:
+/// the fixed symmetric positive definite response of a viscous solve (`fluid::ViscousResponse`).
+pub fn symmetric_cycles_from_zero<O: MultigridOperator>(
+    multigrid: &mut [Multigrid; 3],
+    operators: &[O; 3],
+    b: &[Field; 3],
+    out: &mut [Field; 3],
+) {
+    for ((engine, operator), (b, x)) in multigrid
+        .iter_mut()
+        .zip(operators)
+        .zip(b.iter().zip(out.iter_mut()))
+    {
+        engine.symmetric_cycle_from_zero(operator, x, b);
+    }
+}
+
 /// The recursive V-cycle on `level`; the slices start at `level + 1` (corrections, rhs) and at
 /// `level` (residuals).
 #[allow(clippy::too_many_arguments)]

@@ -48,7 +48,7 @@ use rayon::prelude::*;
 pub const SLIP_TOLERANCE: f64 = 1e-6;
 pub const SLIP_REDUCTION: f64 = 1e-2;
 /// Most applications of the marker operator per step.
-pub const MAX_ITERATIONS: usize = 12;
+pub const MAX_ITERATIONS: usize = 5;
 
 /// Work fields of the consistent forcing: $\mathcal S\mathbf p$ and $\sigma H^{-1}\mathcal S
 /// \mathbf p$ on the grid.
@@ -62,12 +62,15 @@ pub struct Consistent {
 /// marker components before and after [m/s].
 pub type ForcingStats = GmresStats;
 
+/// A rigid-body velocity $(\mathbf U, \boldsymbol\Omega)$ [m/s, 1/s].
+type RigidVelocity = (Vector3<f64>, Vector3<f64>);
+
 /// One sphere's part of the system.
 struct BodyRows {
     /// Index of its first unknown in the flat vector (three per marker).
     offset: usize,
     /// The velocity its markers are driven to without a correction, $\mathbf q_b$.
-    target: (Vector3<f64>, Vector3<f64>),
+    target: RigidVelocity,
 }
 
 impl ImmersedSpheres {
@@ -87,7 +90,7 @@ impl ImmersedSpheres {
         let sets = &self.marker_sets;
         let field = &*velocity;
         // The forced components, q_b, and r = m ⊙ (R q_b − J u*), sphere by sphere.
-        let setup: Vec<(Vec<f64>, (Vector3<f64>, Vector3<f64>))> = self
+        let setup: Vec<(Vec<f64>, RigidVelocity)> = self
             .bodies
             .par_iter_mut()
             .map(|body| {

@@ -2,8 +2,9 @@
 //!
 //! ```text
 //! IBM takes Uⁿ, Ωⁿ and puts the markers at Xⁿ + ΔtUⁿ → fluid step (pressure moved with the
-//! spheres, advection, viscous solve with the force estimate, multi-direct forcing towards the
-//! free spheres' implicit Uⁿ⁺¹, Ωⁿ⁺¹, projection) → hydrodynamic loads from the marker forces
+//! spheres, advection, viscous solve with the force estimate, the forcing solved through the
+//! viscous solve's response, with the free spheres' Uⁿ⁺¹, Ωⁿ⁺¹, projection) → hydrodynamic
+//! loads from the marker forces
 //! and the inner momenta → rigid-body update to Xⁿ⁺¹, Uⁿ⁺¹, Ωⁿ⁺¹ (positions wrapped into
 //! periodic axes)
 //! ```

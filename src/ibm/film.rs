@@ -8,7 +8,7 @@
 //! the other surface, and the grid does not resolve the film between them. Forced, such a
 //! marker would ask the few fluid nodes between it and a surface that holds the fluid at rest
 //! to move rigidly with the sphere, while its neighbours hold the fluid that should leave or
-//! fill the gap sideways. That constraint cannot be met, and the multi-direct forcing, which
+//! fill the gap sideways. That constraint cannot be met, and the forcing, which
 //! carries each marker's force from step to step, builds the force up step after step: the
 //! squeeze force grows as $1/\Delta t$. Measured on the Gondret St = 100 approach (d/h = 8):
 //! without the rule, the hydrodynamic force at a gap of 0.02 d doubled when Δt was halved

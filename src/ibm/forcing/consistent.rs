@@ -31,8 +31,11 @@
 //! $\tau\,\Delta\mathbf F$ overstates what the solve makes of a force ($\sigma H^{-1}$ shrinks a
 //! kernel-wide force by $\sim(1 + \nu\Delta t/h^2)^{-1}$): carried from step to step, a local
 //! forcing still reaches the steady no-slip state, but over a number of steps that grows like
-//! $\nu\Delta t/h^2$ (Zick & Homsy at νΔt/h² = 2: 15 429 steps, against 637 here). Here each step
-//! holds the slip to `SLIP_TOLERANCE`.
+//! $\nu\Delta t/h^2$ (Zick & Homsy at νΔt/h² = 2: 15 429 steps, against 923 here, 310 with a
+//! cap of 12 iterations). Here each step reduces the slip by `SLIP_REDUCTION`, down to
+//! `SLIP_TOLERANCE` of the flow's speed, within `MAX_ITERATIONS`: a cap that trades a step's cost
+//! against how much of the slip the carried forces leave to the next steps (measured in
+//! docs/PERFORMANCE.md).
 
 use super::{Body, ImmersedSpheres};
 use crate::fluid::ViscousResponse;
@@ -43,11 +46,13 @@ use crate::solvers::{gmres, GmresSettings, GmresStats};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
-/// Slip left at the markers (volume-weighted root mean square), as a fraction of the largest
-/// fluid or sphere speed, or of the slip before the correction, whichever is larger.
+/// Slip left at the markers (volume-weighted root mean square): a fraction `SLIP_TOLERANCE` of
+/// the largest fluid or sphere speed, or `SLIP_REDUCTION` of the slip before the correction,
+/// whichever is larger.
 pub const SLIP_TOLERANCE: f64 = 1e-6;
 pub const SLIP_REDUCTION: f64 = 1e-2;
-/// Most applications of the marker operator per step.
+/// Most GMRES iterations per step (each an application of the marker operator, plus one more
+/// for the solution's residual and response).
 pub const MAX_ITERATIONS: usize = 5;
 
 /// Work fields of the consistent forcing: $\mathcal S\mathbf p$ and $\sigma H^{-1}\mathcal S

@@ -79,19 +79,6 @@ impl Stencil {
         sum
     }
 
-    /// Calls `visit` with the padded index and the kernel weight of every node of the stencil.
-    pub fn for_each_node(&self, mut visit: impl FnMut([usize; 3], f64)) {
-        let [ii, ij, ik] = self.index;
-        for qk in (0..3).filter(|&q| ik[q] != usize::MAX) {
-            for qj in (0..3).filter(|&q| ij[q] != usize::MAX) {
-                let wjk = self.weight[1][qj] * self.weight[2][qk];
-                for qi in (0..3).filter(|&q| ii[q] != usize::MAX) {
-                    visit([ii[qi], ij[qj], ik[qk]], wjk * self.weight[0][qi]);
-                }
-            }
-        }
-    }
-
     /// Adds `value` × kernel weight to every node of the stencil.
     pub fn spread(&self, field: &mut Field, value: f64) {
         let [ii, ij, ik] = self.index;

@@ -100,10 +100,11 @@ impl ImmersedSpheres {
             .par_iter_mut()
             .map(|body| {
                 let markers = &sets[body.markers].1;
-                body.inner = inner_momentum(grid, field, &body.centre, body.radius);
                 let target = match &body.free {
                     None => (body.velocity, body.angular_velocity),
                     Some(rigid) => {
+                        // The load before the correction, with the inner momenta of u*.
+                        body.inner = inner_momentum(grid, field, &body.centre, body.radius);
                         let load = body.load(markers, body.inner, rho, dt, g);
                         let (force, torque) =
                             (load.force + body.contact.0, load.torque + body.contact.1);

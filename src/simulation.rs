@@ -291,9 +291,9 @@ impl Simulation {
                 for (p, load) in self.particles.iter_mut().zip(&self.loads) {
                     advance(p, load, self.gravity, dt);
                     for a in (0..3).filter(|&a| grid.is_periodic(a)) {
-                        let length = grid.cells[a] as f64 * grid.spacing[a];
-                        let offset = p.position[a] - grid.origin[a];
-                        p.position[a] = grid.origin[a] + offset.rem_euclid(length);
+                        let length = grid.length(a);
+                        let offset = p.position[a] - grid.lower(a);
+                        p.position[a] = grid.lower(a) + offset.rem_euclid(length);
                     }
                 }
             }

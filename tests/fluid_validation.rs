@@ -67,6 +67,15 @@ fn multigrid_neumann_64() {
     check(outcome);
 }
 
+/// Multigrid on a 64³ all-Neumann Poisson problem stretched by 1.1 along every axis (cells up
+/// to 6.7 times the core's width), random rhs: reduction ≤ 0.15 per V-cycle.
+#[test]
+fn multigrid_stretched_64() {
+    let outcome = verify::multigrid_stretched_64();
+    assert!(outcome.measured <= 0.15);
+    check(outcome);
+}
+
 /// After a projection, max|∇·u| Δt ≤ 1e-10 (unit velocity scale).
 #[test]
 fn projection_divergence() {

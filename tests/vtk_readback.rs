@@ -49,12 +49,7 @@ fn linear_field_round_trips_through_vtk() {
         return;
     }
     let wall = Boundary::Wall { velocity: [0.0; 3] };
-    let grid = Grid {
-        cells: [4, 3, 2],
-        spacing: [0.5, 0.5, 0.5],
-        origin: [1.0, 2.0, 3.0],
-        boundaries: [[wall; 2]; 3],
-    };
+    let grid = Grid::uniform([4, 3, 2], [0.5, 0.5, 0.5], [1.0, 2.0, 3.0], [[wall; 2]; 3]);
     // u = x, v = 10 + y, w = 100 + z on the faces: cell averages are exact, ∇·u = 3.
     let mut velocity: [Field; 3] = std::array::from_fn(|_| Field::zeros(grid.cells));
     for (c, field) in velocity.iter_mut().enumerate() {

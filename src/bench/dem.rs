@@ -60,12 +60,12 @@ fn pour(n: usize) -> Result<(f64, Vec<Particle>), String> {
     }
     let periodic = [Boundary::Periodic; 2];
     let wall = [Boundary::Wall { velocity: [0.0; 3] }; 2];
-    let grid = Grid {
-        cells: [1; 3],
-        spacing: [WIDTH, WIDTH, height],
-        origin: [0.0; 3],
-        boundaries: [periodic, periodic, wall],
-    };
+    let grid = Grid::uniform(
+        [1; 3],
+        [WIDTH, WIDTH, height],
+        [0.0; 3],
+        [periodic, periodic, wall],
+    );
     let species = [Species {
         diameter: DIAMETER,
         density: DENSITY,

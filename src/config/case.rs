@@ -18,6 +18,8 @@ pub struct Case {
     pub terminal: TerminalControl,
     /// Domain extent [m] as given; `grid.spacing` is derived from it.
     pub size: [f64; 3],
+    /// The stretched grid's core as given (`[domain.core]`), absent on a uniform grid.
+    pub core: Option<super::raw::RawCore>,
     pub grid: Grid,
     /// Fluid density [kg/m³], rheology and total body acceleration [m/s²].
     pub fluid: FluidProperties,
@@ -157,7 +159,8 @@ impl Case {
             domain: Some(RawDomain {
                 size: Some(self.size),
                 cells: Some(g.cells.map(|n| n as i64)),
-                origin: Some(g.origin),
+                origin: Some(std::array::from_fn(|a| g.lower(a))),
+                core: self.core.clone(),
             }),
             boundary: Some(raw_boundaries(g)),
             fluid: Some(RawFluid {

@@ -59,8 +59,8 @@ impl ContactSetup {
         let mut walls = Vec::new();
         for a in (0..3).filter(|&a| !grid.is_periodic(a)) {
             for side in 0..2 {
-                let mut point = Vector3::from(grid.origin);
-                point[a] += side as f64 * grid.cells[a] as f64 * grid.spacing[a];
+                let mut point = Vector3::from(std::array::from_fn::<f64, 3, _>(|a| grid.lower(a)));
+                point[a] += side as f64 * grid.length(a);
                 let mut normal = Vector3::zeros();
                 normal[a] = if side == 0 { 1.0 } else { -1.0 };
                 walls.push(Wall {
@@ -111,8 +111,8 @@ impl Pipe {
 /// The box of `grid` as the neighbour search sees it.
 pub fn contact_domain(grid: &Grid) -> Domain {
     Domain {
-        origin: grid.origin,
-        length: std::array::from_fn(|a| grid.cells[a] as f64 * grid.spacing[a]),
+        origin: std::array::from_fn(|a| grid.lower(a)),
+        length: std::array::from_fn(|a| grid.length(a)),
         periodic: std::array::from_fn(|a| grid.is_periodic(a)),
     }
 }
@@ -270,7 +270,7 @@ fn settings(
             let down = (0..3)
                 .max_by(|&a, &b| gravity[a].abs().total_cmp(&gravity[b].abs()))
                 .expect("three axes");
-            (2.0 * g * grid.cells[down] as f64 * grid.spacing[down]).sqrt()
+            (2.0 * g * grid.length(down)).sqrt()
         }
         None => {
             return Err(ck.missing(
@@ -415,8 +415,8 @@ fn pipe(
             .ok_or_else(|| ck.missing("contacts.pipe.radius", "the inner radius [m]"))?,
     )?;
     for (k, a) in cross_axes(axis).into_iter().enumerate() {
-        let lo = grid.origin[a];
-        let hi = lo + grid.cells[a] as f64 * grid.spacing[a];
+        let lo = grid.lower(a);
+        let hi = lo + grid.length(a);
         let c = centre[k];
         if !(c.is_finite()
             && c - radius >= lo - 1e-12 * radius

@@ -77,13 +77,20 @@ pub(super) fn validate_dem(raw: &RawCase, file: &str) -> Result<DemCase, CaseErr
             format!("{cells:?}"),
         ));
     }
+    if domain.core.is_some() {
+        return Err(ck.invalid(
+            "domain.core",
+            "be left out of a DEM-only case (there is no grid)",
+            "a [domain.core] table",
+        ));
+    }
     let origin = ck.finite3("domain.origin", domain.origin.unwrap_or([0.0; 3]))?;
-    let grid = Grid {
-        cells: [1; 3],
-        spacing: size,
+    let grid = Grid::uniform(
+        [1; 3],
+        size,
         origin,
-        boundaries: boundaries(&ck, raw.boundary.as_ref())?,
-    };
+        boundaries(&ck, raw.boundary.as_ref())?,
+    );
     let time = time_control(&ck, raw.time.as_ref())?;
     let dt =
         match time.step {
@@ -140,6 +147,7 @@ impl DemCase {
                 size: Some(self.size),
                 cells: None,
                 origin: Some(g.origin),
+                core: None,
             }),
             boundary: Some(raw_boundaries(g)),
             time: Some(RawTime {

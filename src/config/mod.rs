@@ -16,6 +16,7 @@ mod particles;
 mod raw;
 mod rheology;
 mod stream;
+mod stretching;
 mod terminal;
 pub use terminal::DEFAULT_SETTLING_WINDOW;
 mod validate;

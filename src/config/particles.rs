@@ -216,6 +216,9 @@ fn particle(
         }
     };
     let position = inside(rules, &key("position"), position, diameter, grid)?;
+    if rules.resolved {
+        in_core(rules, &key("position"), &position, diameter, grid)?;
+    }
     let mut p = Particle::new(diameter, density, position, motion);
     p.velocity = velocity;
     p.angular_velocity = angular;
@@ -233,8 +236,8 @@ fn inside(
     grid: &Grid,
 ) -> Result<Vector3<f64>, CaseError> {
     for a in 0..3 {
-        let lo = grid.origin[a];
-        let length = grid.cells[a] as f64 * grid.spacing[a];
+        let lo = grid.lower(a);
+        let length = grid.length(a);
         if grid.is_periodic(a) {
             position[a] = lo + (position[a] - lo).rem_euclid(length);
             continue;
@@ -257,7 +260,45 @@ fn inside(
     Ok(position)
 }
 
+/// The half-width of the delta kernel's support, in cells: a sphere's markers reach this far.
+const KERNEL_REACH_CELLS: f64 = 2.0;
+
+/// The error of a resolved sphere whose kernels would reach beyond the uniform core of a
+/// stretched grid (the kernels need the core's lattice).
+fn in_core(
+    rules: &Rules,
+    key: &str,
+    position: &Vector3<f64>,
+    diameter: f64,
+    grid: &Grid,
+) -> Result<(), CaseError> {
+    for a in (0..3).filter(|&a| !grid.axes[a].uniform) {
+        let reach = 0.5 * diameter + KERNEL_REACH_CELLS * grid.spacing[a];
+        let (lo, hi) = grid.core_bounds(a);
+        if position[a] - reach < lo || position[a] + reach > hi {
+            let axis = AXIS_NAMES[a];
+            return Err(rules.invalid(
+                &format!("{key}[{a}]"),
+                &format!(
+                    "keep the sphere and its kernels (radius + {KERNEL_REACH_CELLS} cells) inside the uniform core along {axis}, [{lo:e}, {hi:e}] m: its centre in [{:e}, {:e}] m",
+                    lo + reach,
+                    hi - reach
+                ),
+                position[a],
+            ));
+        }
+    }
+    Ok(())
+}
+
 fn packed(rules: &Rules, raw: &RawPacking, grid: &Grid) -> Result<Vec<Particle>, CaseError> {
+    if !grid.is_uniform() {
+        return Err(rules.invalid(
+            "packing",
+            "be left out on a stretched grid (give the spheres in [[particles]], inside the core)",
+            "a [packing] table",
+        ));
+    }
     let phi = raw.volume_fraction.ok_or_else(|| CaseError::Missing {
         file: rules.file.into(),
         key: "packing.volume_fraction".into(),

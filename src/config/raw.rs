@@ -44,6 +44,18 @@ pub struct RawDomain {
     pub size: Option<[f64; 3]>,
     pub cells: Option<[i64; 3]>,
     pub origin: Option<[f64; 3]>,
+    /// A uniform core with stretched cells around it (`stretching`).
+    pub core: Option<RawCore>,
+}
+
+/// `[domain.core]`: the uniform core of a stretched grid.
+#[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RawCore {
+    pub lower: Option<[f64; 3]>,
+    pub size: Option<[f64; 3]>,
+    pub cells: Option<[i64; 3]>,
+    pub max_ratio: Option<f64>,
 }
 
 /// Each face is a string (`"periodic"`, `"wall"`, `"free-slip"`) or a table

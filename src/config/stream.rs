@@ -57,8 +57,8 @@ pub(super) fn stream(
             "[start, end] of the fringe along the stream [m], downstream of the bodies",
         )
     })?;
-    let low = grid.origin[axis];
-    let high = low + grid.cells[axis] as f64 * grid.spacing[axis];
+    let low = grid.lower(axis);
+    let high = low + grid.length(axis);
     let min_length = MIN_FRINGE_CELLS * grid.spacing[axis];
     let [start, end] = fringe;
     if !(start >= low && end <= high && end - start >= min_length) {

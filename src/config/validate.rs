@@ -112,7 +112,9 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
         if !periodic && n < 2 {
             return Err(ck.invalid(&key, "be ≥ 2 between walls", n));
         }
-        multigrid_friendly(n as usize, periodic).map_err(|rule| ck.invalid(&key, &rule, n))?;
+        if domain.core.is_none() {
+            multigrid_friendly(n as usize, periodic).map_err(|rule| ck.invalid(&key, &rule, n))?;
+        }
         cells[a] = n as usize;
     }
     if cells.iter().all(|&n| n == 1) {
@@ -122,7 +124,10 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
             "[1, 1, 1]",
         ));
     }
-    let spacing: [f64; 3] = std::array::from_fn(|a| size[a] / cells[a] as f64);
+    let periodic = std::array::from_fn(|a| boundaries[a][0] == Boundary::Periodic);
+    let axes = super::stretching::axes(&ck, origin, size, cells, periodic, domain.core.as_ref())?;
+    let grid = Grid::from_axes(axes, boundaries);
+    let spacing = grid.spacing;
     let active: Vec<f64> = (0..3)
         .filter(|&a| cells[a] > 1)
         .map(|a| spacing[a])
@@ -131,18 +136,17 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
         (lo.min(h), hi.max(h))
     });
     if h_max > 2.0 * h_min {
+        let key = if domain.core.is_some() {
+            "domain.core.size"
+        } else {
+            "domain.size"
+        };
         return Err(ck.invalid(
-            "domain.size",
+            key,
             "give near-cubic cells (largest/smallest spacing ≤ 2 over axes with more than one cell)",
             format!("spacings {spacing:?}"),
         ));
     }
-    let grid = Grid {
-        cells,
-        spacing,
-        origin,
-        boundaries,
-    };
 
     let fluid = raw
         .fluid
@@ -173,6 +177,13 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
             ))
         }
     };
+    if !grid.is_uniform() && rheology.constant_viscosity().is_none() {
+        return Err(ck.invalid(
+            "domain.core",
+            "be left out with a non-Newtonian [fluid.rheology]: the variable-viscosity solve runs on uniform grids only, for now",
+            "a stretched grid",
+        ));
+    }
     let gravity = ck.finite3("fluid.gravity", fluid.gravity.unwrap_or([0.0; 3]))?;
     let body_force = ck.finite3("fluid.body_force", fluid.body_force.unwrap_or([0.0; 3]))?;
 
@@ -278,6 +289,7 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
         kind,
         terminal,
         size,
+        core: domain.core.clone(),
         grid,
         fluid: FluidProperties {
             density,

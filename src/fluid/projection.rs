@@ -41,7 +41,7 @@ impl Projection {
             }
         });
         // A = -∇²: σ = 0, κ = 1.
-        let operator = StencilOperator::new(layout, grid.spacing, bc, 0.0, 1.0);
+        let operator = StencilOperator::new(layout, &grid.axes, bc, 0.0, 1.0);
         let settings = MultigridSettings {
             max_cycles,
             ..MultigridSettings::default()
@@ -110,7 +110,8 @@ pub fn subtract_gradient(grid: &Grid, phi: &Field, scale: f64, velocity: &mut [F
         let layout = grid.face_layout(c);
         let (lo, hi) = layout.range[0];
         let stride = phi.stride(c);
-        let factor = scale / grid.spacing[c];
+        // scale/s_f by padded index along c.
+        let factor: Vec<f64> = grid.axes[c].spans().iter().map(|s| scale / s).collect();
         let fs = SharedMut::new(&mut field.data);
         for_each_row(
             layout.rows_j(),
@@ -120,8 +121,9 @@ pub fn subtract_gradient(grid: &Grid, phi: &Field, scale: f64, velocity: &mut [F
                 let row = phi.index(0, j, k);
                 for i in lo..=hi {
                     let n = row + i;
+                    let f = factor[[i, j, k][c]];
                     // SAFETY: each row task writes only its own row.
-                    unsafe { fs.set(n, fs.get(n) - factor * (phi.data[n + stride] - phi.data[n])) };
+                    unsafe { fs.set(n, fs.get(n) - f * (phi.data[n + stride] - phi.data[n])) };
                 }
             },
         );

@@ -92,8 +92,7 @@ impl FluidState {
     /// pressure balances a body force, and $p$ is left uniform there.
     pub fn hydrostatic(grid: &Grid, properties: &FluidProperties) -> Self {
         let mut state = FluidState::at_rest(grid);
-        let centre: [f64; 3] =
-            std::array::from_fn(|a| grid.origin[a] + 0.5 * grid.cells[a] as f64 * grid.spacing[a]);
+        let centre: [f64; 3] = std::array::from_fn(|a| grid.lower(a) + 0.5 * grid.length(a));
         let p = &mut state.pressure;
         for k in 0..p.dims[2] {
             for j in 0..p.dims[1] {
@@ -251,17 +250,7 @@ impl FluidSolver {
                 .expect("a Newtonian fluid"),
             ViscousSolve::Coupled(v) => {
                 let grid = &self.grid;
-                let cell: [usize; 3] = std::array::from_fn(|a| {
-                    let n = grid.cells[a];
-                    let unit = (point[a] - grid.origin[a]) / (n as f64 * grid.spacing[a]);
-                    let unit = if grid.is_periodic(a) {
-                        unit.rem_euclid(1.0)
-                    } else {
-                        unit
-                    };
-                    // Padded index: interior cells are 1..=n.
-                    1 + ((unit * n as f64).floor().max(0.0) as usize).min(n - 1)
-                });
+                let cell: [usize; 3] = std::array::from_fn(|a| grid.cell_holding(a, point[a]));
                 let dims = [grid.cells[0] + 2, grid.cells[1] + 2, grid.cells[2] + 2];
                 v.centre_viscosity(cell[0] + dims[0] * (cell[1] + dims[1] * cell[2]))
             }
@@ -422,7 +411,12 @@ fn assemble_rhs(
         let layout = grid.face_layout(c);
         let (lo, hi) = layout.range[0];
         let stride = pressure.stride(c);
-        let grad_scale = 1.0 / (props.density * grid.spacing[c]);
+        // 1/(ρ s_f) by padded index along c.
+        let grad_scale: Vec<f64> = grid.axes[c]
+            .spans()
+            .iter()
+            .map(|s| 1.0 / (props.density * s))
+            .collect();
         let accel = props.acceleration[c];
         let (u, u_old) = (&state.velocity[c].data, &state.previous_velocity[c].data);
         let (n_now, n_old) = (&advection[c].data, &state.previous_advection[c].data);
@@ -437,7 +431,7 @@ fn assemble_rhs(
                     let n = row + i;
                     let value = -(a1 * u[n] + a2 * u_old[n]) / dt
                         - (b0 * n_now[n] + b1 * n_old[n])
-                        - grad_scale * (pressure.data[n + stride] - pressure.data[n])
+                        - grad_scale[[i, j, k][c]] * (pressure.data[n + stride] - pressure.data[n])
                         + accel;
                     // SAFETY: each row task writes only its own row.
                     unsafe { os.set(n, value) };

@@ -10,8 +10,8 @@
 use super::ViscousResponse;
 use crate::grid::{Boundary, Centring, Field, Grid};
 use crate::solvers::{
-    symmetric_cycles_from_zero, symmetric_cycles_from_zero_near, AxisBc, Multigrid,
-    MultigridSettings, SolveStats, StencilOperator, Window, WALL_SOURCE_FACTOR,
+    dirichlet_wall_source, symmetric_cycles_from_zero, symmetric_cycles_from_zero_near, AxisBc,
+    Multigrid, MultigridSettings, SolveStats, StencilOperator, Window,
 };
 
 /// The three component operators and their workspaces.
@@ -38,7 +38,7 @@ impl Viscous {
                     },
                 )
             });
-            StencilOperator::new(layout, grid.spacing, bc, 1.0, nu)
+            StencilOperator::new(layout, &grid.axes, bc, 1.0, nu)
         });
         let multigrid = std::array::from_fn(|c| {
             Multigrid::new(
@@ -107,8 +107,7 @@ fn add_wall_sources(grid: &Grid, c: usize, kappa: f64, rhs: &mut Field) {
             let Boundary::Wall { velocity } = grid.boundaries[a][side] else {
                 continue;
             };
-            let source =
-                kappa * WALL_SOURCE_FACTOR * velocity[c] / (grid.spacing[a] * grid.spacing[a]);
+            let source = kappa * dirichlet_wall_source(&grid.axes[a], side) * velocity[c];
             if source == 0.0 {
                 continue;
             }

@@ -2,13 +2,14 @@
 //!
 //! Periodic axes copy the opposite layer: ghost $0 \leftarrow n$, ghost $n+1 \leftarrow 1$.
 //! At a wall the normal component is zero on the boundary face; a tangential component gets the
-//! quadratic no-slip ghost $u_g = (8u_w - 6u_1 + u_2)/3$, exact for parabolas, so that
-//! $(u_1 - u_g)/h$ is the second-order wall shear rate $(9u_1 - u_2 - 8u_w)/(3h)$ (the closure
-//! of `solvers::stencil` too), or the free-slip ghost $u_g = u_1$. A *correction* of a coupled
+//! quadratic no-slip ghost, on a uniform axis $u_g = (8u_w - 6u_1 + u_2)/3$, exact for parabolas,
+//! so that $(u_1 - u_g)/h$ is the second-order wall shear rate $(9u_1 - u_2 - 8u_w)/(3h)$ (the
+//! closure of `solvers::stencil` too; on a stretched axis the same parabola at the mirrored
+//! centre, [`quadratic_ghost_weights`]), or the free-slip ghost $u_g = u_1$. A *correction* of a coupled
 //! viscous solve takes the linear ghost $u_g = -u_1$ instead ([`WallGhost::Linear`]), which keeps
 //! that operator symmetric. Advection reads the ghosts only multiplied by a zero normal velocity.
 
-use super::{Boundary, Centring, Field, Grid};
+use super::{AxisCoordinates, Boundary, Centring, Field, Grid};
 
 /// The no-slip ghost of a tangential velocity component.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -55,9 +56,11 @@ pub fn fill_velocity_ghosts_with(grid: &Grid, velocity: &mut [Field; 3], closure
                                 copy_layer(field, axis, ghost, |_| inside, |v| 2.0 * wall - v)
                             }
                             WallGhost::Quadratic => {
-                                copy_layer(field, axis, ghost, |_| next, |v| v / 3.0);
+                                let ([to_wall, to_inside, to_next], divisor) =
+                                    quadratic_ghost_weights(&grid.axes[axis], side);
+                                copy_layer(field, axis, ghost, |_| next, |v| to_next * v / divisor);
                                 add_layer(field, axis, ghost, inside, |v| {
-                                    (8.0 * wall - 6.0 * v) / 3.0
+                                    (to_wall * wall + to_inside * v) / divisor
                                 });
                             }
                         }
@@ -70,6 +73,33 @@ pub fn fill_velocity_ghosts_with(grid: &Grid, velocity: &mut [Field; 3], closure
             }
         }
     }
+}
+
+/// The weights of the wall value, the first and the second cell inside in the quadratic no-slip
+/// ghost next to the wall on `side`, and their common divisor: the parabola through the wall
+/// value at distance 0 and the centres at $\xi_1 = w_1/2$, $\xi_2 = w_1 + w_2/2$, evaluated at
+/// the ghost's centre $-\xi_1$, has the weights $2(\xi_1 + \xi_2)/\xi_2$,
+/// $-(\xi_1 + \xi_2)/(\xi_2 - \xi_1)$ and $2\xi_1^2/(\xi_2(\xi_2 - \xi_1))$; on a uniform axis
+/// $(8, -6, 1)/3$, kept in that form so that uniform grids are unchanged bit for bit.
+fn quadratic_ghost_weights(axis: &AxisCoordinates, side: usize) -> ([f64; 3], f64) {
+    if axis.uniform {
+        return ([8.0, -6.0, 1.0], 3.0);
+    }
+    let n = axis.cells();
+    let (first, second) = if side == 0 {
+        (axis.width(1), axis.width(2))
+    } else {
+        (axis.width(n), axis.width(n - 1))
+    };
+    let (xi1, xi2) = (0.5 * first, first + 0.5 * second);
+    (
+        [
+            2.0 * (xi1 + xi2) / xi2,
+            -(xi1 + xi2) / (xi2 - xi1),
+            2.0 * xi1 * xi1 / (xi2 * (xi2 - xi1)),
+        ],
+        1.0,
+    )
 }
 
 /// Sets the layer `target` along `axis` to `map(value at layer source(target))`, over the whole

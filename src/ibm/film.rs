@@ -73,8 +73,8 @@ impl FilmRule {
     fn at_wall(&self, x: &Vector3<f64>, reach: f64) -> bool {
         let g = &self.grid;
         (0..3).filter(|&a| !g.is_periodic(a)).any(|a| {
-            let lo = g.origin[a];
-            let hi = lo + g.cells[a] as f64 * g.spacing[a];
+            let lo = g.lower(a);
+            let hi = lo + g.length(a);
             x[a] - lo < reach || hi - x[a] < reach
         })
     }
@@ -102,8 +102,8 @@ impl FilmRule {
         let g = &self.grid;
         let mut x = *point;
         for a in (0..3).filter(|&a| !g.is_periodic(a)) {
-            let lo = g.origin[a];
-            let hi = lo + g.cells[a] as f64 * g.spacing[a];
+            let lo = g.lower(a);
+            let hi = lo + g.length(a);
             if x[a] - lo < self.thickness {
                 x[a] = lo + edge;
             } else if hi - x[a] < self.thickness {
@@ -138,16 +138,16 @@ mod tests {
 
     #[test]
     fn the_film_reaches_the_kernel_half_width_off_a_wall_or_another_sphere() {
-        let grid = Grid {
-            cells: [8, 8, 8],
-            spacing: [0.5; 3],
-            origin: [0.0; 3],
-            boundaries: [
+        let grid = Grid::uniform(
+            [8, 8, 8],
+            [0.5; 3],
+            [0.0; 3],
+            [
                 [Boundary::Periodic; 2],
                 [Boundary::Periodic; 2],
                 [Boundary::Wall { velocity: [0.0; 3] }; 2],
             ],
-        };
+        );
         let rule = FilmRule::new(&grid);
         let other = Neighbour {
             centre: Vector3::new(2.0, 2.0, 2.0),

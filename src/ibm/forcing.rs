@@ -421,16 +421,16 @@ mod tests {
     fn markers_in_a_film_are_lifted_to_its_edge_inside_their_sphere_and_forced() {
         // d/h = 8 with h = 1: a sphere falling 0.2 h above the floor, a second at rest 0.3 h
         // above it; their films are 1.5 h thick.
-        let grid = Grid {
-            cells: [32, 32, 24],
-            spacing: [1.0; 3],
-            origin: [0.0; 3],
-            boundaries: [
+        let grid = Grid::uniform(
+            [32, 32, 24],
+            [1.0; 3],
+            [0.0; 3],
+            [
                 [Boundary::Periodic; 2],
                 [Boundary::Periodic; 2],
                 [Boundary::Wall { velocity: [0.0; 3] }; 2],
             ],
-        };
+        );
         let mut falling = Particle::new(8.0, 2.0, Vector3::new(8.0, 16.0, 4.2), Motion::Free);
         falling.velocity = Vector3::new(0.0, 0.0, -1.0);
         let above = Particle::new(8.0, 2.0, Vector3::new(8.0, 16.0, 12.5), Motion::Free);

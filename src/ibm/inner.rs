@@ -109,12 +109,7 @@ mod tests {
 
     #[test]
     fn a_rigid_motion_gives_the_sphere_volume_times_its_velocity_and_spin() {
-        let grid = Grid {
-            cells: [32; 3],
-            spacing: [1.0; 3],
-            origin: [0.0; 3],
-            boundaries: [[Boundary::Periodic; 2]; 3],
-        };
+        let grid = Grid::uniform([32; 3], [1.0; 3], [0.0; 3], [[Boundary::Periodic; 2]; 3]);
         let (radius, centre) = (6.0, Vector3::new(1.3, 16.2, 30.9));
         let (u0, omega) = (Vector3::new(0.3, -0.2, 0.5), Vector3::new(0.0, 0.0, 0.7));
         let mut velocity: [Field; 3] = std::array::from_fn(|_| Field::zeros(grid.cells));

@@ -138,16 +138,16 @@ mod tests {
 
     #[test]
     fn a_linear_pressure_moves_by_the_displacement_within_the_sphere_and_not_beyond() {
-        let grid = Grid {
-            cells: [16, 16, 16],
-            spacing: [1.0; 3],
-            origin: [0.0; 3],
-            boundaries: [
+        let grid = Grid::uniform(
+            [16, 16, 16],
+            [1.0; 3],
+            [0.0; 3],
+            [
                 [Boundary::Periodic; 2],
                 [Boundary::Periodic; 2],
                 [Boundary::Wall { velocity: [0.0; 3] }; 2],
             ],
-        };
+        );
         let mut p = Field::zeros(grid.cells);
         for k in 0..18 {
             for j in 0..18 {
@@ -168,12 +168,12 @@ mod tests {
 
     #[test]
     fn a_quadratic_pressure_moves_exactly_inside_the_sphere() {
-        let grid = Grid {
-            cells: [16, 16, 16],
-            spacing: [0.5; 3],
-            origin: [0.0; 3],
-            boundaries: [[Boundary::Periodic; 2]; 3],
-        };
+        let grid = Grid::uniform(
+            [16, 16, 16],
+            [0.5; 3],
+            [0.0; 3],
+            [[Boundary::Periodic; 2]; 3],
+        );
         let centre = Vector3::new(4.0, 4.0, 4.0);
         let quadratic = |x: &Vector3<f64>| (x - centre).norm_squared() + 0.7 * x.x * x.z;
         let mut p = Field::zeros(grid.cells);

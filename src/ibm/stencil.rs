@@ -100,12 +100,7 @@ mod tests {
     use crate::grid::Boundary;
 
     fn periodic_grid() -> Grid {
-        Grid {
-            cells: [8; 3],
-            spacing: [0.5; 3],
-            origin: [0.0; 3],
-            boundaries: [[Boundary::Periodic; 2]; 3],
-        }
+        Grid::uniform([8; 3], [0.5; 3], [0.0; 3], [[Boundary::Periodic; 2]; 3])
     }
 
     /// Walls at y = 0 and y = 4, periodic along x and z.

@@ -10,7 +10,7 @@ use nalgebra::Vector3;
 pub fn minimum_image(grid: &Grid, mut delta: Vector3<f64>) -> Vector3<f64> {
     for a in 0..3 {
         if grid.is_periodic(a) {
-            let length = grid.cells[a] as f64 * grid.spacing[a];
+            let length = grid.length(a);
             delta[a] -= length * (delta[a] / length).round();
         }
     }
@@ -67,8 +67,8 @@ pub fn closest_approach(grid: &Grid, particles: &[Particle]) -> Option<Approach>
     };
     for (i, p) in particles.iter().enumerate() {
         for a in (0..3).filter(|&a| !grid.is_periodic(a)) {
-            let lo = grid.origin[a];
-            let hi = lo + grid.cells[a] as f64 * grid.spacing[a];
+            let lo = grid.lower(a);
+            let hi = lo + grid.length(a);
             for (side, gap) in [p.position[a] - lo, hi - p.position[a]]
                 .into_iter()
                 .enumerate()

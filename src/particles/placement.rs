@@ -61,9 +61,7 @@ pub fn place_random(
     min_gap: f64,
     seed: u64,
 ) -> Result<Vec<Particle>, PlacementError> {
-    let domain: f64 = (0..3)
-        .map(|a| grid.cells[a] as f64 * grid.spacing[a])
-        .product();
+    let domain: f64 = (0..3).map(|a| grid.length(a)).product();
     let counts = species_counts(species, volume_fraction, domain);
     let wanted = counts.iter().sum();
     let mut order: Vec<usize> = (0..species.len()).collect();
@@ -93,13 +91,13 @@ pub fn place_random(
                 }
                 attempt += 1;
                 let candidate = Vector3::from_fn(|a, _| {
-                    let length = grid.cells[a] as f64 * grid.spacing[a];
+                    let length = grid.length(a);
                     let margin = if grid.is_periodic(a) {
                         0.0
                     } else {
                         radius + min_gap
                     };
-                    grid.origin[a] + margin + (length - 2.0 * margin) * uniform()
+                    grid.lower(a) + margin + (length - 2.0 * margin) * uniform()
                 });
                 let free = bins.near(&candidate).all(|k| {
                     let q = &placed[k];
@@ -132,12 +130,12 @@ struct Bins {
 
 impl Bins {
     fn new(grid: &Grid, reach: f64) -> Self {
-        let length: [f64; 3] = std::array::from_fn(|a| grid.cells[a] as f64 * grid.spacing[a]);
+        let length: [f64; 3] = std::array::from_fn(|a| grid.length(a));
         let counts: [usize; 3] =
             std::array::from_fn(|a| ((length[a] / reach).floor() as usize).max(1));
         Bins {
             counts,
-            origin: grid.origin,
+            origin: std::array::from_fn(|a| grid.lower(a)),
             width: std::array::from_fn(|a| length[a] / counts[a] as f64),
             periodic: std::array::from_fn(|a| grid.is_periodic(a)),
             members: vec![Vec::new(); counts.iter().product()],
@@ -201,12 +199,7 @@ mod tests {
         } else {
             Boundary::Wall { velocity: [0.0; 3] }
         };
-        Grid {
-            cells: [32; 3],
-            spacing: [1e-4; 3],
-            origin: [0.0; 3],
-            boundaries: [[b; 2]; 3],
-        }
+        Grid::uniform([32; 3], [1e-4; 3], [0.0; 3], [[b; 2]; 3])
     }
 
     #[test]

@@ -24,7 +24,7 @@ use super::hierarchy::coarsening_sequence;
 use super::multigrid::{MultigridOperator, SweepOrder, Window};
 use super::stencil::{apply_transfer, AxisBc};
 use super::transfer::{reached_by, span_within, AxisTransfer};
-use crate::grid::{wrap_periodic, Centring, Field, Layout};
+use crate::grid::{uniform_axes, wrap_periodic, Centring, Field, Layout};
 use crate::parallel::{for_each_point, for_each_row, max_rows, sum_points, SharedMut};
 
 /// One level: the raw link coefficients and the assembled stencil.
@@ -182,19 +182,23 @@ fn link_centring(centring: [Centring; 3], axis: usize) -> [Centring; 3] {
 }
 
 impl DiffusionOperator {
-    /// The hierarchy for `layout` with cell sizes `spacing`; all coefficients zero.
+    /// The hierarchy for `layout` with uniform cell sizes `spacing`; all coefficients zero.
+    /// (The coarsening of the coefficients pairs cells, so it needs an axis that is halved
+    /// whole: a uniform one.)
     pub fn new(layout: Layout, spacing: [f64; 3], bc: [[AxisBc; 2]; 3]) -> Self {
-        let sequence = coarsening_sequence(layout.cells, spacing, layout.periodic);
+        let axes = uniform_axes(layout.cells, spacing);
+        let sequence = coarsening_sequence(&axes, layout.periodic);
         let count = sequence.len();
         let levels = (0..count)
             .map(|l| {
-                let (cells, h, _) = sequence[l];
+                let geometry = &sequence[l];
+                let cells = geometry.cells();
+                let h = std::array::from_fn(|a| geometry.axes[a].width(1));
                 let level_layout = Layout::new(cells, layout.centring, layout.periodic);
-                let halved_below = if l + 1 < count {
-                    sequence[l + 1].2
-                } else {
-                    [false; 3]
-                };
+                let below = sequence.get(l + 1);
+                let halved_below: [bool; 3] = std::array::from_fn(|a| {
+                    below.is_some_and(|coarse| coarse.merged_from_above[a].merges())
+                });
                 let zero = || std::array::from_fn(|_| Field::zeros(cells));
                 let has_coarser = l + 1 < count;
                 Level {
@@ -209,9 +213,15 @@ impl DiffusionOperator {
                     plus: zero(),
                     diagonal: Field::zeros(cells),
                     halved_below,
-                    to_coarser: has_coarser.then(|| {
+                    to_coarser: below.map(|coarse| {
                         std::array::from_fn(|a| {
-                            AxisTransfer::new(cells[a], halved_below[a], layout.centring[a], bc[a])
+                            AxisTransfer::new(
+                                &geometry.axes[a],
+                                &coarse.axes[a],
+                                &coarse.merged_from_above[a],
+                                layout.centring[a],
+                                bc[a],
+                            )
                         })
                     }),
                     prolong_taps: std::array::from_fn(|_| Vec::new()),

@@ -20,10 +20,10 @@ mod transfer;
 pub use conjugate_gradient::{conjugate_gradient, max_abs, KrylovSystem, KrylovWork};
 pub use diffusion::DiffusionOperator;
 pub use gmres::{gmres, GmresSettings, GmresStats};
-pub use hierarchy::coarsening_sequence;
+pub use hierarchy::{coarsening_sequence, AxisMerge, LevelGeometry};
 pub use multigrid::{
     symmetric_cycles_from_zero, symmetric_cycles_from_zero_near, Multigrid, MultigridOperator,
     MultigridSettings, SolveStats, SweepOrder, Window,
 };
-pub use stencil::{AxisBc, StencilOperator, WALL_SOURCE_FACTOR};
+pub use stencil::{dirichlet_wall_source, AxisBc, StencilOperator};
 pub use transfer::AxisTransfer;

@@ -480,7 +480,7 @@ fn near_cycle<O: MultigridOperator>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::grid::Centring;
+    use crate::grid::{uniform_axes, Centring};
     use crate::solvers::{AxisBc, DiffusionOperator, StencilOperator};
 
     /// A source filling `source` with values that vary from cell to cell.
@@ -553,7 +553,8 @@ mod tests {
             [Centring::Node, Centring::Cell, Centring::Cell],
             [true, false, true],
         );
-        let helmholtz = StencilOperator::new(layout, [0.1; 3], bc, 20.0, 1.0);
+        let helmholtz =
+            StencilOperator::new(layout, &uniform_axes(layout.cells, [0.1; 3]), bc, 20.0, 1.0);
         // In the middle, against a wall, and across the periodic seam along z.
         for source in [
             [(12, 17), (9, 14), (15, 22)],
@@ -571,7 +572,8 @@ mod tests {
             [Centring::Cell, Centring::Cell, Centring::Node],
             [true, true, false],
         );
-        let helmholtz = StencilOperator::new(large, [0.1; 3], bc, 20.0, 1.0);
+        let helmholtz =
+            StencilOperator::new(large, &uniform_axes(large.cells, [0.1; 3]), bc, 20.0, 1.0);
         assert_near_is_whole(&helmholtz, &[(40, 49), (20, 29), (30, 39)]);
         assert_near_is_whole(
             &uneven_diffusion(large, bc),

@@ -2,33 +2,71 @@
 //! layout, with its multigrid hierarchy.
 //!
 //! $\nabla_h^2 = \sum_d L_d$ is axis-separable; along axis $d$ row $i$ reads
-//! $(L_d x)_i = a^-_i x_{i-1} + a^0_i x_i + a^+_i x_{i+1}$, interior $(1, -2, 1)/h^2$. Boundary
-//! rows close the stencil:
+//! $(L_d x)_i = a^-_i x_{i-1} + a^0_i x_i + a^+_i x_{i+1}$, the finite-volume difference of the
+//! fluxes through the two ends of the point's control volume, over its length $\ell_i$:
+//! $a^\pm_i = 1/(\ell_i \delta^\pm_i)$, $a^0_i = -(a^-_i + a^+_i)$, with $\delta^\pm_i$ the
+//! distances to the neighbours. At a cell centre $\ell_i = w_i$ and $\delta^\pm$ are the spans
+//! $s_{i-1}, s_i$; at a node $\ell_i = s_i$ and $\delta^\pm$ the widths $w_i, w_{i+1}$ (see
+//! `grid::AxisCoordinates`). On a uniform axis this is $(1, -2, 1)/h^2$; on a smoothly stretched
+//! one it is second order. Boundary rows close the stencil:
 //!
-//! * **Neumann** (cell-centred, pressure or free-slip tangential velocity), ghost $x_0 = x_1$:
-//!   $a^- = 0$, $a^0 = -1/h^2$.
-//! * **Dirichlet** on a cell-centred axis (no-slip tangential velocity, wall value $x_w$ half a
-//!   cell away): the quadratic ghost $x_0 = (8 x_w - 6 x_1 + x_2)/3$, exact for parabolas, gives
-//!   $a^- = 0$, $a^0 = -4/h^2$, $a^+ = \tfrac43/h^2$ and a source $\tfrac83 x_w / h^2$ that the
-//!   caller moves to the right-hand side (`WALL_SOURCE_FACTOR`). The linear ghost $2x_w - x_1$
-//!   would leave an $O(h^2)$ offset of $h^2/H^2$ of the centre velocity in plane Poiseuille flow.
+//! * **Neumann** (cell-centred, pressure or free-slip tangential velocity), no flux through the
+//!   boundary: $a^- = 0$, $a^0 = -a^+$.
+//! * **Dirichlet** on a cell-centred axis (no-slip tangential velocity, wall value $x_w$ on the
+//!   face half a cell away): the wall flux is the slope at the wall of the parabola through
+//!   $(0, x_w)$, $(\xi_1, x_1)$, $(\xi_2, x_2)$ ($\xi$ the distances of the centres from the wall),
+//!   $x'_w = -A x_w + B x_1 - C x_2$ with $A = (\xi_1 + \xi_2)/(\xi_1\xi_2)$,
+//!   $B = \xi_2/(\xi_1(\xi_2 - \xi_1))$, $C = \xi_1/(\xi_2(\xi_2 - \xi_1))$, so $a^- = 0$,
+//!   $a^0 = -(1/s_1 + B)/w_1$, $a^+ = (1/s_1 + C)/w_1$ and a source $A x_w/w_1$ that the caller
+//!   moves to the right-hand side ([`dirichlet_wall_source`]). On a uniform axis these are
+//!   $-4/h^2$, $\tfrac43/h^2$ and $\tfrac83 x_w/h^2$. The linear ghost $2x_w - x_1$ would leave an
+//!   $O(h^2)$ offset of $h^2/H^2$ of the centre velocity in plane Poiseuille flow.
 //! * **Dirichlet** on a node-centred axis (normal velocity at a wall): the wall node is held at
 //!   zero and is not an unknown.
 //! * **Periodic**: ghosts are images; an axis of one cell drops out ($L_d = 0$).
 //!
 //! Smoothing is red-black Gauss–Seidel: cells of one colour read only cells of the other, so each
 //! half-sweep is order-independent and the result does not depend on the thread count. Coarse
-//! levels re-discretise the operator with their own spacing; the coarsest is solved by repeated
-//! sweeps.
+//! levels (`hierarchy`) re-discretise the operator on their own coordinates; the coarsest is
+//! solved by repeated sweeps.
 
 use super::hierarchy::coarsening_sequence;
 use super::multigrid::{MultigridOperator, SweepOrder, Window};
 use super::transfer::{prolonged_from, reached_by, AxisTransfer, Taps};
-use crate::grid::{wrap_periodic, Centring, Field, Layout};
-use crate::parallel::{for_each_row, for_each_row_with_scratch, max_rows, sum_rows, SharedMut};
+use crate::grid::{wrap_periodic, AxisCoordinates, Centring, Field, Layout};
+use crate::parallel::{for_each_row, for_each_row_with_scratch, max_rows, SharedMut};
 
-/// The wall source of a no-slip row is `WALL_SOURCE_FACTOR * wall_value / h²`.
-pub const WALL_SOURCE_FACTOR: f64 = 8.0 / 3.0;
+/// The factor $A/w_1$ of the wall value in the source of the no-slip row next to the wall on
+/// `side` of a cell-centred axis (module doc): $\tfrac83/h^2$ on a uniform axis.
+pub fn dirichlet_wall_source(axis: &AxisCoordinates, side: usize) -> f64 {
+    let (a, _, _) = dirichlet_closure(axis, side);
+    a
+}
+
+/// $(A, B, C)/w_1$ of the no-slip closure next to the wall on `side` (module doc), with
+/// $1/(w_1 s_1)$ folded into $B$ and $C$: the source factor, minus the diagonal, and the inner
+/// neighbour's coefficient.
+fn dirichlet_closure(axis: &AxisCoordinates, side: usize) -> (f64, f64, f64) {
+    let n = axis.cells();
+    let (first, second, span) = if side == 0 {
+        (axis.width(1), axis.width(2), axis.span(1))
+    } else {
+        (axis.width(n), axis.width(n - 1), axis.span(n - 1))
+    };
+    if axis.uniform {
+        let inv_h2 = 1.0 / (first * first);
+        return (8.0 / 3.0 * inv_h2, 4.0 * inv_h2, inv_h2 + inv_h2 / 3.0);
+    }
+    let (xi1, xi2) = (0.5 * first, first + 0.5 * second);
+    let a = (xi1 + xi2) / (xi1 * xi2);
+    let b = xi2 / (xi1 * (xi2 - xi1));
+    let c = xi1 / (xi2 * (xi2 - xi1));
+    (
+        a / first,
+        (1.0 / span + b) / first,
+        (1.0 / span + c) / first,
+    )
+}
 
 /// The closure of one side of an axis.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -44,15 +82,38 @@ struct AxisStencil {
     minus: Vec<f64>,
     centre: Vec<f64>,
     plus: Vec<f64>,
+    /// The control volume's length, relative to the first row's (exactly 1 on a uniform axis).
+    volume: Vec<f64>,
+    /// Whether the interior rows share one set of coefficients.
+    uniform: bool,
 }
 
 impl AxisStencil {
-    fn new(cells: usize, spacing: f64, centring: Centring, bc: [AxisBc; 2]) -> Self {
-        let n = cells;
-        let inv_h2 = 1.0 / (spacing * spacing);
-        let mut minus = vec![inv_h2; n + 2];
-        let mut centre = vec![-2.0 * inv_h2; n + 2];
-        let mut plus = vec![inv_h2; n + 2];
+    fn new(axis: &AxisCoordinates, centring: Centring, bc: [AxisBc; 2]) -> Self {
+        let n = axis.cells();
+        // The control volume's length and the distances to the lower and upper neighbours.
+        let metrics = |i: usize| match centring {
+            Centring::Cell => (axis.width(i), axis.span(i - 1), axis.span(i)),
+            Centring::Node => (axis.span(i), axis.width(i), axis.width(i + 1)),
+        };
+        let coefficient = |length: f64, distance: f64| {
+            if axis.uniform {
+                1.0 / (length * length)
+            } else {
+                1.0 / (length * distance)
+            }
+        };
+        let (mut minus, mut centre, mut plus) =
+            (vec![0.0; n + 2], vec![0.0; n + 2], vec![0.0; n + 2]);
+        let mut volume = vec![0.0; n + 2];
+        let reference = metrics(1).0;
+        for i in 1..=n {
+            let (length, below, above) = metrics(i);
+            minus[i] = coefficient(length, below);
+            plus[i] = coefficient(length, above);
+            centre[i] = -(minus[i] + plus[i]);
+            volume[i] = length / reference;
+        }
         if bc[0] == AxisBc::Periodic && n == 1 {
             minus[1] = 0.0;
             centre[1] = 0.0;
@@ -68,13 +129,14 @@ impl AxisStencil {
                 match bc[side] {
                     AxisBc::Periodic => {}
                     AxisBc::Neumann => {
+                        centre[row] += outer[row];
                         outer[row] = 0.0;
-                        centre[row] += inv_h2;
                     }
                     AxisBc::Dirichlet => {
+                        let (_, diagonal, neighbour) = dirichlet_closure(axis, side);
                         outer[row] = 0.0;
-                        centre[row] -= 2.0 * inv_h2;
-                        inner[row] += inv_h2 / 3.0;
+                        centre[row] = -diagonal;
+                        inner[row] = neighbour;
                     }
                 }
             }
@@ -84,6 +146,8 @@ impl AxisStencil {
             minus,
             centre,
             plus,
+            volume,
+            uniform: axis.uniform,
         }
     }
 }
@@ -112,35 +176,41 @@ pub struct StencilOperator {
 }
 
 impl StencilOperator {
-    /// Builds the operator and its hierarchy for fields of `layout` with cell sizes `spacing`.
+    /// Builds the operator and its hierarchy for fields of `layout` on the coordinates `axes`.
     pub fn new(
         layout: Layout,
-        spacing: [f64; 3],
+        axes: &[AxisCoordinates; 3],
         bc: [[AxisBc; 2]; 3],
         sigma: f64,
         kappa: f64,
     ) -> Self {
-        let sequence = coarsening_sequence(layout.cells, spacing, layout.periodic);
+        let sequence = coarsening_sequence(axes, layout.periodic);
         let mut levels: Vec<Level> = sequence
             .iter()
-            .map(|&(cells, h, _)| {
+            .map(|geometry| {
+                let cells = geometry.cells();
                 let level_layout = Layout::new(cells, layout.centring, layout.periodic);
                 let active = std::array::from_fn(|a| layout.periodic[a] && cells[a] > 1);
                 Level {
                     layout: level_layout,
                     ghosts: Layout::new(cells, layout.centring, active),
                     axes: std::array::from_fn(|a| {
-                        AxisStencil::new(cells[a], h[a], layout.centring[a], bc[a])
+                        AxisStencil::new(&geometry.axes[a], layout.centring[a], bc[a])
                     }),
                     to_coarser: None,
                 }
             })
             .collect();
         for l in 0..levels.len().saturating_sub(1) {
-            let halved = sequence[l + 1].2;
-            let cells = sequence[l].0;
+            let (fine, coarse) = (&sequence[l], &sequence[l + 1]);
             levels[l].to_coarser = Some(std::array::from_fn(|a| {
-                AxisTransfer::new(cells[a], halved[a], layout.centring[a], bc[a])
+                AxisTransfer::new(
+                    &fine.axes[a],
+                    &coarse.axes[a],
+                    &coarse.merged_from_above[a],
+                    layout.centring[a],
+                    bc[a],
+                )
             }));
         }
         let has_dirichlet = bc.iter().flatten().any(|&b| b == AxisBc::Dirichlet);
@@ -167,8 +237,8 @@ impl StencilOperator {
         let (sigma, kappa) = (self.sigma, self.kappa);
         let xs = SharedMut::new(&mut x.data);
         let cells = layout.unknowns();
-        // Along x only the first and last unknowns have their own coefficients; the interior
-        // shares one set, scaled once per row: x_n = b_n / a_nn + Σ (κ a_nm / a_nn) x_m.
+        // On a uniform x axis only the first and last unknowns have their own coefficients; the
+        // interior shares one set, scaled once per row: x_n = b_n / a_nn + Σ (κ a_nm / a_nn) x_m.
         for_each_row(layout.rows_j(), layout.rows_k(), cells, |j, k| {
             let row = b.index(0, j, k);
             let diag_yz = ay.centre[j] + az.centre[k];
@@ -195,10 +265,14 @@ impl StencilOperator {
             }
             if hi > lo + 1 {
                 let interior = coefficients(lo + 1);
-                let mut n = row + if parity(lo + 1) { lo + 1 } else { lo + 2 };
-                while n < row + hi {
-                    unsafe { relax(xs, &b.data, n, &interior, strides) };
-                    n += 2;
+                let mut i = if parity(lo + 1) { lo + 1 } else { lo + 2 };
+                while i < hi {
+                    if ax.uniform {
+                        unsafe { relax(xs, &b.data, row + i, &interior, strides) };
+                    } else {
+                        unsafe { relax(xs, &b.data, row + i, &coefficients(i), strides) };
+                    }
+                    i += 2;
                 }
             }
             if hi > lo && parity(hi) {
@@ -216,18 +290,29 @@ impl StencilOperator {
             .expect("a coarser level")
     }
 
-    fn sum_over_unknowns(&self, level: usize, field: &Field) -> f64 {
-        let layout = &self.levels[level].layout;
+    /// The control-volume weighted sum of `field` over the unknowns of `level`, and the sum of
+    /// the weights. The range of the operator is the fields whose weighted sum vanishes (the
+    /// rows are fluxes over volumes), so the mean removed from a singular problem is this one.
+    fn weighted_sum(&self, level: usize, field: &Field) -> (f64, f64) {
+        let lv = &self.levels[level];
+        let layout = &lv.layout;
         let (lo, hi) = layout.range[0];
-        sum_rows(
+        let [ax, ay, az] = &lv.axes;
+        let rows = crate::parallel::map_rows(
             layout.rows_j(),
             layout.rows_k(),
             layout.unknowns(),
             |j, k| {
                 let row = field.index(0, j, k);
-                field.data[row + lo..=row + hi].iter().sum()
+                let across = ay.volume[j] * az.volume[k];
+                (lo..=hi).fold((0.0, 0.0), |(sum, weights), i| {
+                    let w = ax.volume[i] * across;
+                    (sum + field.data[row + i] * w, weights + w)
+                })
             },
-        )
+        );
+        rows.into_iter()
+            .fold((0.0, 0.0), |(s, w), (a, b)| (s + a, w + b))
     }
 }
 
@@ -340,8 +425,8 @@ impl MultigridOperator for StencilOperator {
                 let row = x.index(0, j, k);
                 let cyz = ay.centre[j] + az.centre[k];
                 let d = &x.data;
-                // r_n = b_n + Σ c_m x_m over the stencil; along x only the first and last unknowns
-                // have their own coefficients, the interior shares one set.
+                // r_n = b_n + Σ c_m x_m over the stencil; on a uniform x axis only the first and
+                // last unknowns have their own coefficients, the interior shares one set.
                 let coefficients = |i: usize| {
                     [
                         kappa * (ax.centre[i] + cyz) - sigma,
@@ -367,7 +452,11 @@ impl MultigridOperator for StencilOperator {
                 // SAFETY: each row task writes only its own row of r.
                 let out = unsafe { rs.row(first, last + 1 - first) };
                 out[0] = at(first, &coefficients(lo));
-                if hi > lo + 1 {
+                if hi > lo + 1 && !ax.uniform {
+                    for i in lo + 1..hi {
+                        out[i - lo] = at(row + i, &coefficients(i));
+                    }
+                } else if hi > lo + 1 {
                     let c = coefficients(lo + 1);
                     let (start, len) = (first + 1, hi - lo - 1);
                     let slice = |offset: isize| &d[(start as isize + offset) as usize..][..len];
@@ -470,7 +559,8 @@ impl MultigridOperator for StencilOperator {
 
     fn remove_mean(&self, level: usize, field: &mut Field) {
         let (layout, ghosts) = (self.levels[level].layout, self.levels[level].ghosts);
-        let mean = self.sum_over_unknowns(level, field) / layout.unknowns() as f64;
+        let (sum, weights) = self.weighted_sum(level, field);
+        let mean = sum / weights;
         let (lo, hi) = layout.range[0];
         let dims = field.dims;
         let fs = SharedMut::new(&mut field.data);

@@ -1,21 +1,31 @@
 //! Inter-grid transfers, built per axis and applied as tensor products.
 //!
-//! Cell-centred axis (coarse cell $C$ covers fine cells $2C-1, 2C$, padded indices):
-//! restriction $r_C = \tfrac12 (r_{2C-1} + r_{2C})$; linear prolongation
-//! $e_{2C-1} = \tfrac34 e_C + \tfrac14 e_{C-1}$, $e_{2C} = \tfrac34 e_C + \tfrac14 e_{C+1}$, where a
+//! A coarse cell covers one or two fine cells (`hierarchy::AxisMerge`); positions and widths are
+//! those of each level's `AxisCoordinates`. On a uniform axis the weights below are the familiar
+//! constants, bit for bit.
+//!
+//! Cell-centred axis: restriction is the volume average over the coarse cell,
+//! $r_C = \sum_{i \in C} w_i r_i / W_C$ ($\tfrac12, \tfrac12$ on a uniform axis); prolongation
+//! interpolates linearly between the two coarse centres around the fine centre
+//! ($\tfrac34, \tfrac14$). The fine centres of a pair lie $w_2/2$ below and $w_1/2$ above the
+//! coarse centre, so the weight of the neighbour is that distance over the coarse span. A
 //! missing neighbour is the periodic image, $e_C$ itself (Neumann) or $-e_C$ (Dirichlet: the
 //! correction vanishes on the wall).
 //!
-//! Node-centred axis (coarse node $I$ is fine node $2I$): full weighting
-//! $r_I = \tfrac14 r_{2I-1} + \tfrac12 r_{2I} + \tfrac14 r_{2I+1}$; linear prolongation
-//! $e_{2I} = e_I$, $e_{2I+1} = \tfrac12 (e_I + e_{I+1})$, with boundary nodes (walls) zero.
+//! Node-centred axis (the coarse nodes are the fine nodes that bound coarse cells): prolongation
+//! injects at the coarse nodes and interpolates linearly at the node inside a merged pair
+//! (weight $w_2/(w_1 + w_2)$ on the lower coarse node); restriction is its adjoint in the inner
+//! product weighted by the control volumes (the spans), $R = V_c^{-1} P^{\mathsf T} V_f$, which is
+//! full weighting $\tfrac14, \tfrac12, \tfrac14$ on a uniform axis. Boundary nodes (walls) are
+//! zero.
 //!
 //! Both restrictions have weights summing to one, so re-discretised coarse operators are
 //! consistent with them.
 
+use super::hierarchy::AxisMerge;
 use super::multigrid::Window;
 use super::stencil::AxisBc;
-use crate::grid::Centring;
+use crate::grid::{AxisCoordinates, Centring};
 
 /// Up to three (index, weight) pairs.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -53,72 +63,80 @@ pub struct AxisTransfer {
 }
 
 impl AxisTransfer {
-    /// Transfers for an axis of `fine_cells` cells; `halved` says whether it is coarsened.
-    pub fn new(fine_cells: usize, halved: bool, centring: Centring, bc: [AxisBc; 2]) -> Self {
-        let nf = fine_cells;
-        if !halved {
+    /// Transfers along an axis from the `fine` coordinates to the `coarse` ones, merged by
+    /// `merge`.
+    pub fn new(
+        fine: &AxisCoordinates,
+        coarse: &AxisCoordinates,
+        merge: &AxisMerge,
+        centring: Centring,
+        bc: [AxisBc; 2],
+    ) -> Self {
+        let nf = fine.cells();
+        if !merge.merges() {
             let identity: Vec<Taps> = (0..nf + 2).map(Taps::single).collect();
             return AxisTransfer {
                 restrict: identity.clone(),
                 prolong: identity,
             };
         }
-        let nc = nf / 2;
+        let nc = coarse.cells();
         let periodic = bc[0] == AxisBc::Periodic;
         let mut restrict = vec![Taps::default(); nc + 2];
         let mut prolong = vec![Taps::default(); nf + 2];
         match centring {
             Centring::Cell => {
-                for (c, taps) in restrict.iter_mut().enumerate().take(nc + 1).skip(1) {
-                    taps.push(2 * c - 1, 0.5);
-                    taps.push(2 * c, 0.5);
-                }
-                for (i, taps) in prolong.iter_mut().enumerate().take(nf + 1).skip(1) {
-                    let c = i.div_ceil(2);
-                    taps.push(c, 0.75);
-                    let (neighbour, side) = if i % 2 == 1 { (c - 1, 0) } else { (c + 1, 1) };
-                    if neighbour >= 1 && neighbour <= nc {
-                        taps.push(neighbour, 0.25);
-                    } else {
-                        match bc[side] {
-                            AxisBc::Periodic => taps.push(if side == 0 { nc } else { 1 }, 0.25),
-                            AxisBc::Neumann => taps.push(c, 0.25),
-                            AxisBc::Dirichlet => taps.push(c, -0.25),
+                for c in 1..=nc {
+                    let first = merge.first[c];
+                    for i in first..first + merge.count[c] {
+                        restrict[c].push(i, fine.width(i) / coarse.width(c));
+                        // The neighbour on the side of the fine centre, and the distance to it.
+                        let (offset, side) = match (merge.count[c], i == first) {
+                            (1, _) => (0.0, 1),
+                            (_, true) => (0.5 * fine.width(i + 1), 0),
+                            (_, false) => (0.5 * fine.width(i - 1), 1),
+                        };
+                        let taps = &mut prolong[i];
+                        if offset == 0.0 {
+                            taps.push(c, 1.0);
+                            continue;
+                        }
+                        let neighbour = if side == 0 { c - 1 } else { c + 1 };
+                        let face = if side == 0 { c - 1 } else { c };
+                        let far = offset / coarse.span(face);
+                        taps.push(c, 1.0 - far);
+                        if (1..=nc).contains(&neighbour) {
+                            taps.push(neighbour, far);
+                        } else {
+                            match bc[side] {
+                                AxisBc::Periodic => taps.push(if side == 0 { nc } else { 1 }, far),
+                                AxisBc::Neumann => taps.push(c, far),
+                                AxisBc::Dirichlet => taps.push(c, -far),
+                            }
                         }
                     }
                 }
             }
             Centring::Node => {
-                let wrap = |i: usize| -> Option<usize> {
-                    // Fine node index to an unknown index, or None for a wall node.
+                // Coarse node c is the fine node above the last fine cell of coarse cell c.
+                let node_of = |c: usize| -> usize {
+                    if c == 0 {
+                        0
+                    } else {
+                        merge.first[c] + merge.count[c] - 1
+                    }
+                };
+                // Fine node to its unknown index (periodic image), or None for a wall node.
+                let unknown_fine = |i: usize| -> Option<usize> {
                     if periodic {
-                        Some(if i == 0 {
-                            nf
-                        } else if i == nf + 1 {
-                            1
-                        } else {
-                            i
-                        })
+                        Some(if i == 0 { nf } else { i })
                     } else if i == 0 || i >= nf {
                         None
                     } else {
                         Some(i)
                     }
                 };
-                let last_coarse = if periodic { nc } else { nc - 1 };
-                for (c, taps) in restrict
-                    .iter_mut()
-                    .enumerate()
-                    .take(last_coarse + 1)
-                    .skip(1)
-                {
-                    for (offset, weight) in [(0usize, 0.25), (1, 0.5), (2, 0.25)] {
-                        if let Some(i) = wrap(2 * c + offset - 1) {
-                            taps.push(i, weight);
-                        }
-                    }
-                }
-                let coarse = |c: usize| -> Option<usize> {
+                let unknown_coarse = |c: usize| -> Option<usize> {
                     if periodic {
                         Some(if c == 0 {
                             nc
@@ -133,18 +151,33 @@ impl AxisTransfer {
                         Some(c)
                     }
                 };
-                let last_fine = if periodic { nf } else { nf - 1 };
-                for (i, taps) in prolong.iter_mut().enumerate().take(last_fine + 1).skip(1) {
-                    if i % 2 == 0 {
-                        if let Some(c) = coarse(i / 2) {
-                            taps.push(c, 1.0);
+                // Prolongation: coarse node c's own fine node, and the node inside each pair.
+                for c in 1..=nc {
+                    let top = node_of(c);
+                    if let Some(i) = unknown_fine(top) {
+                        if let Some(cc) = unknown_coarse(c) {
+                            prolong[i].push(cc, 1.0);
                         }
-                    } else {
-                        for c in [i / 2, i / 2 + 1] {
-                            if let Some(c) = coarse(c) {
-                                taps.push(c, 0.5);
+                    }
+                    if merge.count[c] == 2 {
+                        let inside = top - 1;
+                        let (lower, upper) = (fine.width(inside), fine.width(top));
+                        let lower_weight = upper / (lower + upper);
+                        if let Some(i) = unknown_fine(inside) {
+                            for (node, weight) in [(c - 1, lower_weight), (c, 1.0 - lower_weight)] {
+                                if let Some(cc) = unknown_coarse(node) {
+                                    prolong[i].push(cc, weight);
+                                }
                             }
                         }
+                    }
+                }
+                // Restriction: R = V_c⁻¹ Pᵀ V_f, with V the spans.
+                let last_fine = if periodic { nf } else { nf - 1 };
+                for i in 1..=last_fine {
+                    for t in 0..prolong[i].len {
+                        let (cc, weight) = (prolong[i].index[t], prolong[i].weight[t]);
+                        restrict[cc].push(i, weight * fine.span(i) / coarse.span(cc));
                     }
                 }
             }
@@ -207,24 +240,76 @@ mod tests {
             .sum()
     }
 
+    fn uniform_pair(fine: usize) -> (AxisCoordinates, AxisCoordinates, AxisMerge) {
+        let axes = [
+            AxisCoordinates::uniform(fine, 1.0, 0.0),
+            AxisCoordinates::uniform(2, 1.0, 0.0),
+            AxisCoordinates::uniform(1, 1.0, 0.0),
+        ];
+        let levels = crate::solvers::hierarchy::coarsening_sequence(&axes, [false; 3]);
+        let l = &levels[1];
+        (
+            axes[0].clone(),
+            l.axes[0].clone(),
+            l.merged_from_above[0].clone(),
+        )
+    }
+
     #[test]
     fn cell_prolongation_is_exact_for_linear_functions_in_the_interior() {
-        let t = AxisTransfer::new(8, true, Centring::Cell, [AxisBc::Neumann; 2]);
-        // Coarse centres at padded C: x = 2C - 1 (fine units); fine centres at i: x = i - 0.5.
-        let coarse: Vec<f64> = (0..6).map(|c| 2.0 * c as f64 - 1.0).collect();
+        let (fine, coarse, merge) = uniform_pair(8);
+        let t = AxisTransfer::new(&fine, &coarse, &merge, Centring::Cell, [AxisBc::Neumann; 2]);
+        let values: Vec<f64> = (0..6).map(|c| coarse.centre(c)).collect();
         for i in 2..=7 {
-            assert!((apply(&t.prolong[i], &coarse) - (i as f64 - 0.5)).abs() < 1e-14);
+            assert!((apply(&t.prolong[i], &values) - fine.centre(i)).abs() < 1e-14);
         }
+        assert_eq!(t.prolong[3].weight[..2], [0.75, 0.25]);
     }
 
     #[test]
     fn restriction_weights_sum_to_one() {
+        let (fine, coarse, merge) = uniform_pair(8);
         for centring in [Centring::Cell, Centring::Node] {
             for bc in [AxisBc::Periodic, AxisBc::Dirichlet] {
-                let t = AxisTransfer::new(8, true, centring, [bc; 2]);
+                let t = AxisTransfer::new(&fine, &coarse, &merge, centring, [bc; 2]);
                 for taps in t.restrict.iter().filter(|t| t.len > 0) {
                     let sum: f64 = taps.weight[..taps.len].iter().sum();
                     assert!((sum - 1.0).abs() < 1e-14);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn stretched_transfers_reproduce_linear_functions_and_restrict_with_unit_weights() {
+        let mut widths = crate::grid::geometric_widths(1.0, 1.1, 8);
+        widths.reverse();
+        widths.extend([1.0; 8]);
+        widths.extend(crate::grid::geometric_widths(1.0, 1.1, 8));
+        let fine = AxisCoordinates::from_widths(&widths, 0.0, false, (9, 16));
+        let one = AxisCoordinates::uniform(1, 1.0, 0.0);
+        let axes = [fine.clone(), one.clone(), one];
+        let levels = crate::solvers::hierarchy::coarsening_sequence(&axes, [false; 3]);
+        for pair in levels.windows(2) {
+            let (f, c, m) = (
+                &pair[0].axes[0],
+                &pair[1].axes[0],
+                &pair[1].merged_from_above[0],
+            );
+            let cells = AxisTransfer::new(f, c, m, Centring::Cell, [AxisBc::Neumann; 2]);
+            let centres: Vec<f64> = (0..c.cells() + 2).map(|i| c.centre(i)).collect();
+            for i in 2..f.cells() {
+                assert!((apply(&cells.prolong[i], &centres) - f.centre(i)).abs() < 1e-12);
+            }
+            let nodes = AxisTransfer::new(f, c, m, Centring::Node, [AxisBc::Dirichlet; 2]);
+            let faces: Vec<f64> = (0..c.cells() + 2).map(|i| c.face(i)).collect();
+            for i in 2..f.cells() - 1 {
+                assert!((apply(&nodes.prolong[i], &faces) - f.face(i)).abs() < 1e-12);
+            }
+            for t in [&cells, &nodes] {
+                for taps in t.restrict.iter().filter(|t| t.len > 0) {
+                    let sum: f64 = taps.weight[..taps.len].iter().sum();
+                    assert!((sum - 1.0).abs() < 1e-12, "{sum}");
                 }
             }
         }

@@ -64,12 +64,12 @@ pub fn cavity_deviation(
     let lid = Boundary::Wall {
         velocity: [1.0, 0.0, 0.0],
     };
-    let grid = Grid {
-        cells: [n, n, 1],
-        spacing: [h; 3],
-        origin: [0.0; 3],
-        boundaries: [[wall; 2], [wall, lid], [Boundary::Periodic; 2]],
-    };
+    let grid = Grid::uniform(
+        [n, n, 1],
+        [h; 3],
+        [0.0; 3],
+        [[wall; 2], [wall, lid], [Boundary::Periodic; 2]],
+    );
     let props = FluidProperties {
         density: 1.0,
         rheology: Rheology::Newtonian {

@@ -30,16 +30,16 @@ fn steady_error(channel: &Channel) -> (f64, u64) {
     let (height, nu) = (1.0, 1.0);
     let h = height / CELLS_ACROSS as f64;
     let wall = Boundary::Wall { velocity: [0.0; 3] };
-    let grid = Grid {
-        cells: [4, CELLS_ACROSS, 1],
-        spacing: [h; 3],
-        origin: [0.0; 3],
-        boundaries: [
+    let grid = Grid::uniform(
+        [4, CELLS_ACROSS, 1],
+        [h; 3],
+        [0.0; 3],
+        [
             [Boundary::Periodic; 2],
             [wall, channel.top],
             [Boundary::Periodic; 2],
         ],
-    };
+    );
     let props = FluidProperties {
         density: 1.0,
         rheology: Rheology::Newtonian { viscosity: nu },

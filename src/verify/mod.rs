@@ -18,7 +18,9 @@ pub use held_sphere::{
     clift_grace_weber, clift_grace_weber_re100, clift_grace_weber_re20, held_sphere_box_size,
     HeldDrag, HeldSphere,
 };
-pub use multigrid::{multigrid_neumann_64, multigrid_periodic_64, projection_divergence};
+pub use multigrid::{
+    multigrid_neumann_64, multigrid_periodic_64, multigrid_stretched_64, projection_divergence,
+};
 pub use settling::{
     shear_sphere_rotation, shear_spin_ratio, ten_cate, ten_cate_case, ten_cate_case_outcome,
     ten_cate_e1_peak_velocity, ten_cate_e4_peak_velocity, Settling, TenCate, TEN_CATE_E1,
@@ -115,6 +117,12 @@ pub fn registry() -> Vec<Case> {
             quick: true,
             summary: "V-cycle residual reduction, 64³ all-Neumann Poisson, random rhs (≤ 0.15)",
             run: multigrid_neumann_64,
+        },
+        Case {
+            name: "multigrid_stretched_64",
+            quick: true,
+            summary: "V-cycle residual reduction, 64³ all-Neumann Poisson stretched by 1.1 along every axis (≤ 0.15)",
+            run: multigrid_stretched_64,
         },
         Case {
             name: "projection_divergence",

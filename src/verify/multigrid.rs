@@ -1,11 +1,12 @@
 //! Multigrid health: residual reduction per V-cycle on a 64³ Poisson problem with a random
-//! right-hand side, and the divergence left after a projection.
+//! right-hand side (uniform, periodic or all-Neumann, and stretched along every axis), and the
+//! divergence left after a projection.
 //!
 //! The guide's figure: a healthy cell-centred V(2,2) cycle reduces the residual by 0.1–0.15 per
 //! cycle in 3-D; worse than 0.3 on a constant-coefficient problem is a bug.
 
 use super::{uniform, Outcome};
-use crate::grid::{Boundary, Field, Grid};
+use crate::grid::{uniform_axes, AxisCoordinates, Boundary, Field, Grid};
 use crate::solvers::{AxisBc, Multigrid, MultigridOperator, MultigridSettings, StencilOperator};
 use rand_chacha::rand_core::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -15,7 +16,14 @@ use std::time::Instant;
 pub const MAX_FACTOR: f64 = 0.15;
 const CYCLES: usize = 10;
 
-fn reduction_per_cycle(periodic: bool) -> (f64, Vec<f64>) {
+/// The axes of the stretched problem: a core of 24 cells and 20 cells on each side growing by
+/// 1.1 (the widest 6.7 times the core's), 64 in all.
+fn stretched_axes(periodic: bool) -> [AxisCoordinates; 3] {
+    let h = 1.0 / 64.0;
+    std::array::from_fn(|_| AxisCoordinates::stretched(0.0, h, 24, [20, 20], [1.1; 2], periodic))
+}
+
+fn reduction_per_cycle(periodic: bool, stretched: bool) -> (f64, Vec<f64>) {
     let n = 64;
     let layout = crate::grid::Layout::new([n; 3], [crate::grid::Centring::Cell; 3], [periodic; 3]);
     let bc = if periodic {
@@ -23,7 +31,12 @@ fn reduction_per_cycle(periodic: bool) -> (f64, Vec<f64>) {
     } else {
         AxisBc::Neumann
     };
-    let op = StencilOperator::new(layout, [1.0 / n as f64; 3], [[bc; 2]; 3], 0.0, 1.0);
+    let axes = if stretched {
+        stretched_axes(periodic)
+    } else {
+        uniform_axes(layout.cells, [1.0 / n as f64; 3])
+    };
+    let op = StencilOperator::new(layout, &axes, [[bc; 2]; 3], 0.0, 1.0);
     let mut rng = ChaCha8Rng::seed_from_u64(2026);
     let mut b = Field::zeros([n; 3]);
     for k in 1..=n {
@@ -46,9 +59,9 @@ fn reduction_per_cycle(periodic: bool) -> (f64, Vec<f64>) {
     (factor, history)
 }
 
-fn factor_outcome(name: &str, periodic: bool) -> Outcome {
+fn factor_outcome(name: &str, periodic: bool, stretched: bool) -> Outcome {
     let start = Instant::now();
-    let (factor, history) = reduction_per_cycle(periodic);
+    let (factor, history) = reduction_per_cycle(periodic, stretched);
     let per_cycle: Vec<String> = history
         .windows(2)
         .map(|w| format!("{:.3}", w[1] / w[0]))
@@ -70,12 +83,18 @@ fn factor_outcome(name: &str, periodic: bool) -> Outcome {
 
 /// 64³ periodic Poisson problem.
 pub fn multigrid_periodic_64() -> Outcome {
-    factor_outcome("multigrid_periodic_64", true)
+    factor_outcome("multigrid_periodic_64", true, false)
 }
 
 /// 64³ all-Neumann Poisson problem.
 pub fn multigrid_neumann_64() -> Outcome {
-    factor_outcome("multigrid_neumann_64", false)
+    factor_outcome("multigrid_neumann_64", false, false)
+}
+
+/// 64³ all-Neumann Poisson problem on a grid stretched along every axis (ratio 1.1, widths up to
+/// 6.7 times the core's).
+pub fn multigrid_stretched_64() -> Outcome {
+    factor_outcome("multigrid_stretched_64", false, true)
 }
 
 /// A random velocity field in a closed 64³ box, projected once: $\max|\nabla\cdot u|\,\Delta t$.
@@ -83,12 +102,7 @@ pub fn projection_divergence() -> Outcome {
     let start = Instant::now();
     let n = 64;
     let wall = Boundary::Wall { velocity: [0.0; 3] };
-    let grid = Grid {
-        cells: [n; 3],
-        spacing: [1.0 / n as f64; 3],
-        origin: [0.0; 3],
-        boundaries: [[wall; 2]; 3],
-    };
+    let grid = Grid::uniform([n; 3], [1.0 / n as f64; 3], [0.0; 3], [[wall; 2]; 3]);
     let dt = 0.5 / n as f64;
     let mut rng = ChaCha8Rng::seed_from_u64(7);
     let mut velocity: [Field; 3] = std::array::from_fn(|_| Field::zeros(grid.cells));

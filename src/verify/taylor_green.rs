@@ -22,12 +22,12 @@ const T_END: f64 = 1.0;
 
 fn grid(n: usize) -> Grid {
     let h = 2.0 * PI / n as f64;
-    Grid {
-        cells: [n, n, DEPTH],
-        spacing: [h, h, h],
-        origin: [0.0; 3],
-        boundaries: [[Boundary::Periodic; 2]; 3],
-    }
+    Grid::uniform(
+        [n, n, DEPTH],
+        [h, h, h],
+        [0.0; 3],
+        [[Boundary::Periodic; 2]; 3],
+    )
 }
 
 /// Fills `u`, `v` at time `t` on their faces.

@@ -59,16 +59,16 @@ pub fn steady_channel(
     max_steps: u64,
 ) -> ChannelRun {
     let h = height / cells[1] as f64;
-    let grid = Grid {
+    let grid = Grid::uniform(
         cells,
-        spacing: [h; 3],
-        origin: [0.0; 3],
-        boundaries: [
+        [h; 3],
+        [0.0; 3],
+        [
             [Boundary::Periodic; 2],
             [Boundary::Wall { velocity: [0.0; 3] }, top],
             [Boundary::Periodic; 2],
         ],
-    };
+    );
     let props = FluidProperties {
         density: 1.0,
         rheology,

@@ -19,6 +19,15 @@ fn taylor_green_spatial_order() {
     check(outcome);
 }
 
+/// Taylor–Green vortex (VALIDATION.md §5.3) on grids stretched along x and y (ratio 1.1 on
+/// 16², refined as a smooth mapping): observed spatial order ≥ 1.9 from 32² to 64².
+#[test]
+fn taylor_green_stretched_order() {
+    let outcome = verify::taylor_green_stretched_order();
+    assert!(outcome.measured >= 1.9);
+    check(outcome);
+}
+
 /// Taylor–Green vortex (VALIDATION.md §5.3): observed temporal order ≥ 1.8.
 #[test]
 fn taylor_green_temporal_order() {
@@ -40,6 +49,24 @@ fn poiseuille_profile() {
 fn couette_profile() {
     let outcome = verify::couette_profile();
     assert!(outcome.measured <= 1e-3);
+    check(outcome);
+}
+
+/// Plane Poiseuille flow (VALIDATION.md §5.1, Newtonian) on channel grids stretched towards
+/// the walls (ratio 1.1 at 16 cells across, refined as a smooth mapping): observed order ≥ 1.9
+/// over 16, 32 and 64 cells.
+#[test]
+fn poiseuille_stretched_order() {
+    let outcome = verify::poiseuille_stretched_order();
+    assert!(outcome.measured >= 1.9);
+    check(outcome);
+}
+
+/// Plane Couette flow on the same stretched grids: the linear profile to round-off (1e-10).
+#[test]
+fn couette_stretched_profile() {
+    let outcome = verify::couette_stretched_profile();
+    assert!(outcome.measured <= 1e-10);
     check(outcome);
 }
 

@@ -4,9 +4,9 @@
 //!   \overline{u_d}^{\,c}\,\overline{u_c}^{\,d}\big|_{-}}{\ell_d},$$
 //!
 //! where $\overline{\,\cdot\,}^{\,a}$ interpolates the two neighbours along axis $a$ linearly to
-//! the point between them, $\pm$ are the faces of the control volume of $u_c$ along $d$, and
-//! $\ell_d$ is its length: the span between the two cell centres along $c$, the cell width across
-//! it. On a uniform grid the interpolations are plain averages and the form conserves momentum
+//! the point between them (a cell centre or a face, `grid::AxisCoordinates`), $\pm$ are the faces
+//! of the control volume of $u_c$ along $d$, and $\ell_d$ is its length: the span between the two
+//! cell centres along $c$, the cell width across it. On a uniform grid the interpolations are plain averages and the form conserves momentum
 //! and kinetic energy on a divergence-free field (central, no numerical dissipation); on a
 //! stretched grid the linear weights keep it second order. Ghosts must be filled first.
 
@@ -40,8 +40,11 @@ pub fn advection(grid: &Grid, velocity: &[Field; 3], out: &mut [Field; 3]) {
                         let sd = strides[d];
                         let ud = &ud_field.data;
                         let flux = if d == c {
-                            let plus = 0.5 * (u[n] + u[n + sc]);
-                            let minus = 0.5 * (u[n - sc] + u[n]);
+                            // u_c at the centres of the cells above and below its face.
+                            let (above, below) =
+                                (axes[c].fraction(index[c] + 1), axes[c].fraction(index[c]));
+                            let plus = (1.0 - above) * u[n] + above * u[n + sc];
+                            let minus = (1.0 - below) * u[n - sc] + below * u[n];
                             (plus * plus - minus * minus) * axes[c].inverse_span(index[c])
                         } else {
                             let (plus_weight, minus_weight) = (

@@ -1,13 +1,27 @@
 //! The cell coordinates of one axis: a uniform core, and outside it cells that grow
 //! geometrically towards the domain's ends.
 //!
-//! Cell $i$ (padded, $1 \le i \le n$) spans $[x_{i-1}, x_i]$, its width $w_i = x_i - x_{i-1}$ and
-//! centre $\xi_i = x_i - w_i/2$. The core's cells all have the width $h$; the $m$-th cell out of
-//! it, on either side, has the width $h r^m$, with $r$ the side's ratio, so every pair of
-//! neighbours differs by at most the factor $r$. The distance between the centres across face $f$
-//! is $s_f = \tfrac12(w_f + w_{f+1})$, the length of the control volume of a velocity on that face.
-//! Ghost cells (padded $0$ and $n+1$) take the width of the periodic image, or the mirror of the
-//! cell inside beyond a boundary.
+//! Cell $i$ (padded, $1 \le i \le n$) spans $[x_{i-1}, x_i]$, its width $w_i = x_i - x_{i-1}$. The
+//! core's cells all have the width $h$; the $m$-th cell out of it, on either side, has the width
+//! $h r^m$, with $r$ the side's ratio, so every pair of neighbours differs by at most the factor
+//! $r$.
+//!
+//! The cell's centre, where its pressure and the tangential velocities live, is
+//! $\xi_i = x_{i-1} + \theta_i w_i$. In the core $\theta_i = \tfrac12$. Outside it the faces are
+//! the integer points of the smooth mapping $x(\eta) = x_c + h r (r^\eta - 1)/(r - 1)$, and the
+//! centre is its half-integer point, $\theta_i = 1/(1 + \sqrt{\rho_i})$ with the local growth
+//! $\rho_i = \sqrt{w_{i+1}/w_{i-1}}$ ($\rho = r$ in the stretched zone): a little towards the
+//! narrower face. Every difference of the MAC scheme (gradient onto a face, divergence into a
+//! cell, the fluxes of advection and diffusion) is then centred in the mapping's coordinate, and
+//! second order in its spacing; with the centre at the cell's midpoint instead, the gradient and
+//! the control volumes of the face velocities are off-centre by $(w_{f+1} - w_f)/4$, an error of
+//! order $(r - 1) h$ (on the Taylor–Green vortex at $r = 1.1$, five times the uniform grid's at
+//! the core's spacing).
+//!
+//! The distance between the centres across face $f$ is
+//! $s_f = (1 - \theta_f) w_f + \theta_{f+1} w_{f+1}$, the length of the control volume of a
+//! velocity on that face. Ghost cells (padded $0$ and $n+1$) are the periodic image, or the mirror
+//! of the cell inside beyond a boundary.
 //!
 //! A uniform axis keeps the positions $x_0 + i h$ of the uniform grid bit for bit.
 
@@ -18,6 +32,8 @@ pub struct AxisCoordinates {
     faces: Vec<f64>,
     /// Cell centres $\xi_c$, padded $0..=n+1$.
     centres: Vec<f64>,
+    /// The centre's fraction of its cell from the lower face, $\theta_c$, padded $0..=n+1$.
+    fractions: Vec<f64>,
     /// Cell widths $w_c$, padded $0..=n+1$.
     widths: Vec<f64>,
     /// Centre distances $s_f$ across face $f$, padded $0..=n$ (and a copy of the ghost's width
@@ -43,6 +59,7 @@ impl AxisCoordinates {
             centres: (0..n + 2)
                 .map(|i| origin + (i as f64 - 0.5) * spacing)
                 .collect(),
+            fractions: vec![0.5; n + 2],
             widths: vec![spacing; n + 2],
             spans: vec![spacing; n + 2],
             inverse_widths: vec![1.0 / spacing; n + 2],
@@ -76,13 +93,29 @@ impl AxisCoordinates {
         for i in 1..n + 2 {
             faces[i] = faces[i - 1] + padded[i];
         }
-        let centres = (0..n + 2).map(|i| faces[i] - 0.5 * padded[i]).collect();
-        let mut spans: Vec<f64> = (0..=n).map(|f| 0.5 * (padded[f] + padded[f + 1])).collect();
+        let mut fractions = vec![0.5; n + 2];
+        for i in (1..=n).filter(|i| !(core.0..=core.1).contains(i)) {
+            let growth = (padded[i + 1] / padded[i - 1]).sqrt();
+            fractions[i] = 1.0 / (1.0 + growth.sqrt());
+        }
+        (fractions[0], fractions[n + 1]) = if periodic {
+            (fractions[n], fractions[1])
+        } else {
+            (1.0 - fractions[1], 1.0 - fractions[n])
+        };
+        // Face 0 is the lower face of cell 1, so cell i starts at face i - 1 (cell 0 below face 0).
+        let centres = (0..n + 2)
+            .map(|i| faces[i] - (1.0 - fractions[i]) * padded[i])
+            .collect();
+        let mut spans: Vec<f64> = (0..=n)
+            .map(|f| (1.0 - fractions[f]) * padded[f] + fractions[f + 1] * padded[f + 1])
+            .collect();
         spans.push(padded[n + 1]);
         let length = faces[n] - faces[0];
         AxisCoordinates {
             faces,
             centres,
+            fractions,
             inverse_widths: padded.iter().map(|w| 1.0 / w).collect(),
             inverse_spans: spans.iter().map(|s| 1.0 / s).collect(),
             length,
@@ -105,7 +138,7 @@ impl AxisCoordinates {
     ) -> Self {
         let mut widths = geometric_widths(spacing, ratio[0], below);
         widths.reverse();
-        widths.extend(std::iter::repeat_n(spacing, core));
+        widths.extend(std::iter::repeat(spacing).take(core));
         widths.extend(geometric_widths(spacing, ratio[1], above));
         AxisCoordinates::from_widths(&widths, origin, periodic, (below + 1, below + core))
     }
@@ -161,11 +194,33 @@ impl AxisCoordinates {
         &self.spans
     }
 
+    /// The centre's fraction $\theta_c$ of cell `c` from its lower face.
+    #[inline(always)]
+    pub fn fraction(&self, c: usize) -> f64 {
+        self.fractions[c]
+    }
+
     /// The weight of cell `f` in the linear interpolation of a cell-centred value onto face `f`
-    /// (the weight of cell `f + 1` is one minus it): $w_{f+1} / (w_f + w_{f+1})$.
+    /// (the weight of cell `f + 1` is one minus it): $\theta_{f+1} w_{f+1} / s_f$.
     #[inline(always)]
     pub fn lower_weight(&self, f: usize) -> f64 {
-        self.widths[f + 1] / (self.widths[f] + self.widths[f + 1])
+        self.fractions[f + 1] * self.widths[f + 1] / self.spans[f]
+    }
+
+    /// The distances from the face on `side` of the axis (0 lower, 1 upper) to the centres of
+    /// the first and second cells inside.
+    pub fn centre_distances_from_end(&self, side: usize) -> (f64, f64) {
+        let n = self.cells();
+        if side == 0 {
+            let first = self.fractions[1] * self.widths[1];
+            (first, self.widths[1] + self.fractions[2] * self.widths[2])
+        } else {
+            let first = (1.0 - self.fractions[n]) * self.widths[n];
+            (
+                first,
+                self.widths[n] + (1.0 - self.fractions[n - 1]) * self.widths[n - 1],
+            )
+        }
     }
 
     /// The smallest interior cell width.
@@ -241,7 +296,15 @@ mod tests {
         for f in 0..n {
             let s = axis.centre(f + 1) - axis.centre(f);
             assert!((s - axis.span(f)).abs() < 1e-12);
+            let w = axis.lower_weight(f);
+            let interpolated = w * axis.centre(f) + (1.0 - w) * axis.centre(f + 1);
+            assert!((interpolated - axis.face(f)).abs() < 1e-12);
         }
+        // Centres towards the narrower face outside the core, at the midpoints inside it.
+        assert!(axis.fraction(3) > 0.5 && axis.fraction(12) < 0.5);
+        assert_eq!(axis.fraction(7), 0.5);
+        let expected = 1.0 / (1.0 + 1.1f64.sqrt());
+        assert!((axis.fraction(12) - expected).abs() < 1e-12);
         // The mirror ghosts beyond the ends.
         assert_eq!(axis.width(0), axis.width(1));
         assert_eq!(axis.width(n + 1), axis.width(n));

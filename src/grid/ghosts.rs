@@ -85,13 +85,7 @@ fn quadratic_ghost_weights(axis: &AxisCoordinates, side: usize) -> ([f64; 3], f6
     if axis.uniform {
         return ([8.0, -6.0, 1.0], 3.0);
     }
-    let n = axis.cells();
-    let (first, second) = if side == 0 {
-        (axis.width(1), axis.width(2))
-    } else {
-        (axis.width(n), axis.width(n - 1))
-    };
-    let (xi1, xi2) = (0.5 * first, first + 0.5 * second);
+    let (xi1, xi2) = axis.centre_distances_from_end(side);
     (
         [
             2.0 * (xi1 + xi2) / xi2,

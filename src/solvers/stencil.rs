@@ -48,16 +48,16 @@ pub fn dirichlet_wall_source(axis: &AxisCoordinates, side: usize) -> f64 {
 /// neighbour's coefficient.
 fn dirichlet_closure(axis: &AxisCoordinates, side: usize) -> (f64, f64, f64) {
     let n = axis.cells();
-    let (first, second, span) = if side == 0 {
-        (axis.width(1), axis.width(2), axis.span(1))
+    let (first, span) = if side == 0 {
+        (axis.width(1), axis.span(1))
     } else {
-        (axis.width(n), axis.width(n - 1), axis.span(n - 1))
+        (axis.width(n), axis.span(n - 1))
     };
     if axis.uniform {
         let inv_h2 = 1.0 / (first * first);
         return (8.0 / 3.0 * inv_h2, 4.0 * inv_h2, inv_h2 + inv_h2 / 3.0);
     }
-    let (xi1, xi2) = (0.5 * first, first + 0.5 * second);
+    let (xi1, xi2) = axis.centre_distances_from_end(side);
     let a = (xi1 + xi2) / (xi1 * xi2);
     let b = xi2 / (xi1 * (xi2 - xi1));
     let c = xi1 / (xi2 * (xi2 - xi1));

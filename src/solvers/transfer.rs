@@ -7,9 +7,9 @@
 //! Cell-centred axis: restriction is the volume average over the coarse cell,
 //! $r_C = \sum_{i \in C} w_i r_i / W_C$ ($\tfrac12, \tfrac12$ on a uniform axis); prolongation
 //! interpolates linearly between the two coarse centres around the fine centre
-//! ($\tfrac34, \tfrac14$). The fine centres of a pair lie $w_2/2$ below and $w_1/2$ above the
-//! coarse centre, so the weight of the neighbour is that distance over the coarse span. A
-//! missing neighbour is the periodic image, $e_C$ itself (Neumann) or $-e_C$ (Dirichlet: the
+//! ($\tfrac34, \tfrac14$): the weight of the neighbour on the fine centre's side is its distance
+//! from the coarse centre over the coarse span (a cell left alone keeps its centre only where
+//! its neighbours are as well). A missing neighbour is the periodic image, $e_C$ itself (Neumann) or $-e_C$ (Dirichlet: the
 //! correction vanishes on the wall).
 //!
 //! Node-centred axis (the coarse nodes are the fine nodes that bound coarse cells): prolongation
@@ -86,24 +86,27 @@ impl AxisTransfer {
         let mut prolong = vec![Taps::default(); nf + 2];
         match centring {
             Centring::Cell => {
-                for c in 1..=nc {
+                for (c, restricted) in restrict.iter_mut().enumerate().take(nc + 1).skip(1) {
                     let first = merge.first[c];
-                    for i in first..first + merge.count[c] {
-                        restrict[c].push(i, fine.width(i) / coarse.width(c));
-                        // The neighbour on the side of the fine centre, and the distance to it.
-                        let (offset, side) = match (merge.count[c], i == first) {
-                            (1, _) => (0.0, 1),
-                            (_, true) => (0.5 * fine.width(i + 1), 0),
-                            (_, false) => (0.5 * fine.width(i - 1), 1),
+                    let children = prolong.iter_mut().enumerate().skip(first);
+                    for (i, taps) in children.take(merge.count[c]) {
+                        restricted.push(i, fine.width(i) / coarse.width(c));
+                        // How far the fine centre lies below the coarse centre (negative:
+                        // above), measured from the nearer end of the coarse cell.
+                        let below = if i == first {
+                            coarse.fraction(c) * coarse.width(c) - fine.fraction(i) * fine.width(i)
+                        } else {
+                            (1.0 - fine.fraction(i)) * fine.width(i)
+                                - (1.0 - coarse.fraction(c)) * coarse.width(c)
                         };
-                        let taps = &mut prolong[i];
-                        if offset == 0.0 {
+                        if below == 0.0 {
                             taps.push(c, 1.0);
                             continue;
                         }
+                        let side = if below > 0.0 { 0 } else { 1 };
                         let neighbour = if side == 0 { c - 1 } else { c + 1 };
                         let face = if side == 0 { c - 1 } else { c };
-                        let far = offset / coarse.span(face);
+                        let far = below.abs() / coarse.span(face);
                         taps.push(c, 1.0 - far);
                         if (1..=nc).contains(&neighbour) {
                             taps.push(neighbour, far);
@@ -174,9 +177,9 @@ impl AxisTransfer {
                 }
                 // Restriction: R = V_c⁻¹ Pᵀ V_f, with V the spans.
                 let last_fine = if periodic { nf } else { nf - 1 };
-                for i in 1..=last_fine {
-                    for t in 0..prolong[i].len {
-                        let (cc, weight) = (prolong[i].index[t], prolong[i].weight[t]);
+                for (i, taps) in prolong.iter().enumerate().take(last_fine + 1).skip(1) {
+                    for t in 0..taps.len {
+                        let (cc, weight) = (taps.index[t], taps.weight[t]);
                         restrict[cc].push(i, weight * fine.span(i) / coarse.span(cc));
                     }
                 }

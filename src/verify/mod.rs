@@ -13,7 +13,10 @@ mod yield_stress;
 mod zick_homsy;
 
 pub use cavity::{ghia_re1000_centreline, ghia_re100_centreline, GHIA_RE1000_U, GHIA_RE100_U};
-pub use channel::{couette_profile, free_slip_half_channel, poiseuille_profile};
+pub use channel::{
+    couette_profile, couette_stretched_profile, free_slip_half_channel, poiseuille_profile,
+    poiseuille_stretched_order,
+};
 pub use held_sphere::{
     clift_grace_weber, clift_grace_weber_re100, clift_grace_weber_re20, held_sphere_box_size,
     HeldDrag, HeldSphere,
@@ -26,7 +29,9 @@ pub use settling::{
     ten_cate_e1_peak_velocity, ten_cate_e4_peak_velocity, Settling, TenCate, TEN_CATE_E1,
     TEN_CATE_E4,
 };
-pub use taylor_green::{taylor_green_spatial_order, taylor_green_temporal_order};
+pub use taylor_green::{
+    taylor_green_spatial_order, taylor_green_stretched_order, taylor_green_temporal_order,
+};
 pub use wall_rebound::{
     gondret, gondret_case, gondret_rebound, gondret_st_100_rebound, gondret_st_150_rebound,
     gondret_st_25_rebound, gondret_st_50_rebound, gondret_st_5_no_rebound, legendre_restitution,
@@ -137,6 +142,12 @@ pub fn registry() -> Vec<Case> {
             run: taylor_green_spatial_order,
         },
         Case {
+            name: "taylor_green_stretched_order",
+            quick: true,
+            summary: "Taylor–Green vortex on grids stretched by 1.1 (16²), observed spatial order 32² → 64² (≥ 1.9)",
+            run: taylor_green_stretched_order,
+        },
+        Case {
             name: "taylor_green_temporal_order",
             quick: true,
             summary: "Taylor–Green vortex, observed temporal order, Δt halved 3 times (≥ 1.8)",
@@ -153,6 +164,18 @@ pub fn registry() -> Vec<Case> {
             quick: true,
             summary: "plane Couette flow, 16 cells across, max error vs linear profile (≤ 0.1 %)",
             run: couette_profile,
+        },
+        Case {
+            name: "poiseuille_stretched_order",
+            quick: true,
+            summary: "plane Poiseuille flow stretched by 1.1 towards the walls (16 cells), observed order over 16, 32, 64 (≥ 1.9)",
+            run: poiseuille_stretched_order,
+        },
+        Case {
+            name: "couette_stretched_profile",
+            quick: true,
+            summary: "plane Couette flow on the same stretched grids, linear profile to round-off (≤ 1e-10)",
+            run: couette_stretched_profile,
         },
         Case {
             name: "free_slip_half_channel",

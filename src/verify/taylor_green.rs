@@ -6,10 +6,18 @@
 //! Spatial order: error at $t = 1$ on $16^2, 32^2, 64^2$ with $\Delta t \propto h$ (so the
 //! temporal error shrinks at the same rate). Temporal order: on $32^2$, the differences between
 //! solutions with $\Delta t$ halved three times, which cancels the spatial error.
+//!
+//! Stretched: the same refinement on grids stretched along x and y, $n/2$ core cells in the
+//! middle of $[0, 2\pi]$ and $n/4$ on each side growing by $r_n = 1.1^{16/n}$ (1.1 on $16^2$: a
+//! family that refines the same smooth mapping), $\Delta t$ from the core's spacing $h$. The
+//! order is judged on the finer refinement (the asymptotic one); its errors are also compared
+//! with the uniform grid's at the same spacing, $E_u(w) = E_u(n) (w\,n/2\pi)^2$ from the uniform
+//! run of the same $n$, at the core's $h$ and at the widest cell's $1.46 h$. The largest error
+//! sits in the widest cells, at the periodic seam, where the widths peak.
 
 use super::Outcome;
 use crate::fluid::{FluidProperties, FluidSolver, FluidState, SolverSettings};
-use crate::grid::{Boundary, Field, Grid};
+use crate::grid::{AxisCoordinates, Boundary, Field, Grid};
 use crate::rheology::Rheology;
 use std::f64::consts::PI;
 use std::time::Instant;
@@ -30,10 +38,29 @@ fn grid(n: usize) -> Grid {
     )
 }
 
+/// The ratio of the stretched family at `n` cells.
+fn stretched_ratio(n: usize) -> f64 {
+    1.1f64.powf(16.0 / n as f64)
+}
+
+/// The stretched grid of `n²` cells (module doc).
+fn stretched_grid(n: usize) -> Grid {
+    let ratio = stretched_ratio(n);
+    let (core, side) = (n / 2, n / 4);
+    let growth: f64 = (1..=side).map(|m| ratio.powi(m as i32)).sum();
+    let h = 2.0 * PI / (core as f64 + 2.0 * growth);
+    let axis = AxisCoordinates::stretched(0.0, h, core, [side, side], [ratio; 2], true);
+    Grid::from_axes(
+        [axis.clone(), axis, AxisCoordinates::uniform(DEPTH, h, 0.0)],
+        [[Boundary::Periodic; 2]; 3],
+    )
+}
+
 /// Fills `u`, `v` at time `t` on their faces.
 fn exact_velocity(grid: &Grid, t: f64, velocity: &mut [Field; 3]) {
     let f = (-2.0 * NU * t).exp();
     let n = grid.cells[0];
+    debug_assert_eq!(grid.cells[1], n);
     for j in 1..=n {
         for i in 1..=n {
             let (x_face, y_centre) = (grid.face(0, i), grid.centre(1, j));
@@ -48,9 +75,9 @@ fn exact_velocity(grid: &Grid, t: f64, velocity: &mut [Field; 3]) {
     }
 }
 
-/// Runs to `T_END` with `steps` steps on an `n²` grid and returns the final velocity.
-fn run(n: usize, steps: usize) -> [Field; 3] {
-    let grid = grid(n);
+/// Runs to `T_END` with `steps` steps on `grid` and returns the final velocity.
+fn run(grid: Grid, steps: usize) -> [Field; 3] {
+    let n = grid.cells[0];
     let props = FluidProperties {
         density: 1.0,
         rheology: Rheology::Newtonian { viscosity: NU },
@@ -120,21 +147,23 @@ fn order_outcome(
     }
 }
 
+/// The max-norm errors at t = 1 on the grids `make(n)` for n = 16, 32, 64, with Δt a quarter of
+/// the core's spacing (CFL 0.5 in 2-D).
+fn spatial_errors(make: fn(usize) -> Grid) -> [f64; 3] {
+    [16usize, 32, 64].map(|n| {
+        let grid = make(n);
+        let steps = (T_END / (0.25 * grid.spacing[0])).ceil() as usize;
+        let mut exact: [Field; 3] = std::array::from_fn(|_| Field::zeros([n, n, DEPTH]));
+        exact_velocity(&grid, T_END, &mut exact);
+        let numerical = run(grid, steps);
+        max_difference(n, &numerical, &exact)
+    })
+}
+
 /// Observed spatial order, min over the two refinements 16→32→64.
 pub fn taylor_green_spatial_order() -> Outcome {
     let start = Instant::now();
-    let resolutions = [16usize, 32, 64];
-    let errors: Vec<f64> = resolutions
-        .iter()
-        .map(|&n| {
-            // Δt = 0.25 h / U: CFL 0.5 in 2-D.
-            let steps = (T_END / (0.25 * 2.0 * PI / n as f64)).ceil() as usize;
-            let numerical = run(n, steps);
-            let mut exact: [Field; 3] = std::array::from_fn(|_| Field::zeros([n, n, DEPTH]));
-            exact_velocity(&grid(n), T_END, &mut exact);
-            max_difference(n, &numerical, &exact)
-        })
-        .collect();
+    let errors = spatial_errors(grid);
     let orders: Vec<f64> = errors.windows(2).map(|e| (e[0] / e[1]).log2()).collect();
     let detail = format!(
         "max-norm errors (16², 32², 64²): {:.3e} {:.3e} {:.3e}; orders {:.3} {:.3}",
@@ -150,11 +179,66 @@ pub fn taylor_green_spatial_order() -> Outcome {
     )
 }
 
+/// Observed spatial order on the stretched family over its finer refinement 32→64 (ratios
+/// 1.049 → 1.024), with the coarser one's and the errors against the uniform grid's at the
+/// core's spacing and at the widest cell's in the detail (module doc).
+pub fn taylor_green_stretched_order() -> Outcome {
+    let start = Instant::now();
+    let errors = spatial_errors(stretched_grid);
+    let uniform = spatial_errors(grid);
+    let orders: Vec<f64> = errors.windows(2).map(|e| (e[0] / e[1]).log2()).collect();
+    // The stretched error over the uniform one at the spacing `width`, from the uniform h² law.
+    let against = |width: fn(&Grid) -> f64| -> Vec<f64> {
+        [16usize, 32, 64]
+            .iter()
+            .zip(errors.iter().zip(&uniform))
+            .map(|(&n, (&e, &u))| {
+                let scale = width(&stretched_grid(n)) * n as f64 / (2.0 * PI);
+                e / (u * scale * scale)
+            })
+            .collect()
+    };
+    let core = against(|g| g.spacing[0]);
+    let widest = against(|g| {
+        (1..=g.cells[0])
+            .map(|i| g.axes[0].width(i))
+            .fold(0.0, f64::max)
+    });
+    let detail = format!(
+        "max-norm errors (16², 32², 64², ratios {:.3} {:.3} {:.3}): {:.3e} {:.3e} {:.3e}; orders {:.3} {:.3}; over the uniform grid's at the core's spacing {:.2} {:.2} {:.2}, at the widest cell's (1.46 h) {:.2} {:.2} {:.2}",
+        stretched_ratio(16),
+        stretched_ratio(32),
+        stretched_ratio(64),
+        errors[0],
+        errors[1],
+        errors[2],
+        orders[0],
+        orders[1],
+        core[0],
+        core[1],
+        core[2],
+        widest[0],
+        widest[1],
+        widest[2]
+    );
+    order_outcome(
+        "taylor_green_stretched_order",
+        "observed spatial order of the velocity error at t = 1 on grids stretched along x and y, refinement 32² → 64²",
+        &orders[1..],
+        1.9,
+        detail,
+        start,
+    )
+}
+
 /// Observed temporal order on 32², Δt = 1/20, 1/40, 1/80, 1/160.
 pub fn taylor_green_temporal_order() -> Outcome {
     let start = Instant::now();
     let n = 32;
-    let solutions: Vec<[Field; 3]> = [20usize, 40, 80, 160].iter().map(|&s| run(n, s)).collect();
+    let solutions: Vec<[Field; 3]> = [20usize, 40, 80, 160]
+        .iter()
+        .map(|&s| run(grid(n), s))
+        .collect();
     let differences: Vec<f64> = solutions
         .windows(2)
         .map(|w| max_difference(n, &w[0], &w[1]))

@@ -15,8 +15,9 @@
 //! Node-centred axis (the coarse nodes are the fine nodes that bound coarse cells): prolongation
 //! injects at the coarse nodes and interpolates linearly at the node inside a merged pair
 //! (weight $w_2/(w_1 + w_2)$ on the lower coarse node); restriction is its adjoint in the inner
-//! product weighted by the control volumes (the spans), $R = V_c^{-1} P^{\mathsf T} V_f$, which is
-//! full weighting $\tfrac14, \tfrac12, \tfrac14$ on a uniform axis. Boundary nodes (walls) are
+//! product weighted by the control volumes (the spans), $R = V_c^{-1} P^{\mathsf T} V_f$, each row
+//! scaled to sum to one (the spans of centres off their cells' midpoints do not add up exactly),
+//! which is full weighting $\tfrac14, \tfrac12, \tfrac14$ on a uniform axis. Boundary nodes (walls) are
 //! zero.
 //!
 //! Both restrictions have weights summing to one, so re-discretised coarse operators are
@@ -182,6 +183,12 @@ impl AxisTransfer {
                         let (cc, weight) = (taps.index[t], taps.weight[t]);
                         restrict[cc].push(i, weight * fine.span(i) / coarse.span(cc));
                     }
+                }
+                // Off the cells' midpoints the spans do not add up exactly: scale each row to
+                // sum to one (a no-op on a uniform axis).
+                for taps in restrict.iter_mut().filter(|t| t.len > 0) {
+                    let sum: f64 = taps.weight[..taps.len].iter().sum();
+                    taps.weight[..taps.len].iter_mut().for_each(|w| *w /= sum);
                 }
             }
         }

@@ -186,6 +186,21 @@ where
     });
 }
 
+/// Calls `body(n, [i, j, k])` for every point of `range` (linear index and padded indices).
+pub fn for_each_indexed_point<F>(dims: [usize; 3], range: IndexBox, body: F)
+where
+    F: Fn(usize, [usize; 3]) + Sync + Send,
+{
+    let points = box_points(range);
+    let (lo, hi) = range[0];
+    for_each_row(range[1], range[2], points, |j, k| {
+        let row = dims[0] * (j + dims[1] * k);
+        for i in lo..=hi {
+            body(row + i, [i, j, k]);
+        }
+    });
+}
+
 /// Sum over the points of `range` of `body(n)`, combined per row and then in row order.
 pub fn sum_points<F>(dims: [usize; 3], range: IndexBox, body: F) -> f64
 where

@@ -524,3 +524,115 @@ fn contacts_without_materials_exit_2() {
         "materials is required",
     );
 }
+
+/// The small cavity on a stretched grid: a 16² core of 0.4 m in the middle of the 1 m square,
+/// 8 cells on each side growing by about 1.1 to the walls.
+fn stretched_cavity() -> String {
+    SMALL_CAVITY.replacen(
+        "size = [1.0, 1.0, 0.0625]\ncells = [16, 16, 1]\n",
+        "size = [1.0, 1.0, 0.025]\ncells = [32, 32, 1]\n\n[domain.core]\nlower = [0.3, 0.3, 0.0]\nsize = [0.4, 0.4, 0.025]\ncells = [16, 16, 1]\n",
+        1,
+    )
+}
+
+#[test]
+fn a_stretched_cavity_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = stretched_cavity();
+    assert!(text.contains("[domain.core]"));
+    std::fs::write(dir.path().join("stretched.toml"), text).unwrap();
+    let out = settle(&["run", "stretched.toml"], dir.path());
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// (what is wrong, the edit on the stretched cavity, the key and rule named)
+const STRETCH_CASES: &[(&str, (&str, &str), &str)] = &[
+    (
+        "a ratio of one",
+        ("cells = [16, 16, 1]\n", "cells = [16, 16, 1]\nmax_ratio = 1.0\n"),
+        "domain.core.max_ratio must be above 1 and at most 1.3",
+    ),
+    (
+        "a ratio above the limit",
+        ("cells = [16, 16, 1]\n", "cells = [16, 16, 1]\nmax_ratio = 1.5\n"),
+        "domain.core.max_ratio must be above 1 and at most 1.3",
+    ),
+    (
+        "too few cells beyond the core",
+        ("cells = [32, 32, 1]", "cells = [24, 32, 1]"),
+        "domain.cells[0] must give enough cells beyond the core along x for a ratio of neighbouring widths ≤ domain.core.max_ratio = 1.1",
+    ),
+    (
+        "more stretched cells than fit",
+        ("cells = [32, 32, 1]", "cells = [32, 96, 1]"),
+        "domain.cells[1] must leave room beyond the core along y",
+    ),
+    (
+        "a core outside the domain",
+        ("lower = [0.3, 0.3, 0.0]", "lower = [0.7, 0.3, 0.0]"),
+        "domain.core.lower[0] must put the core inside the domain along x",
+    ),
+    (
+        "a core with more cells than the domain",
+        ("cells = [16, 16, 1]\n", "cells = [40, 16, 1]\n"),
+        "domain.core.cells[0] must be between 1 and domain.cells[0] = 32",
+    ),
+    (
+        "a whole-axis core with stretched cells",
+        ("cells = [32, 32, 1]", "cells = [32, 32, 2]"),
+        "domain.core.cells[2] must equal domain.cells[2] when the core spans the whole z axis",
+    ),
+    (
+        "a core without its lower corner",
+        ("lower = [0.3, 0.3, 0.0]\n", ""),
+        "domain.core.lower",
+    ),
+    (
+        "a yield-stress fluid",
+        (
+            "viscosity = 0.01",
+            "[fluid.rheology]\nmodel = \"bingham\"\nyield_stress = 0.1\nplastic_viscosity = 0.01\nregularisation = \"papanastasiou\"\nexponent = 100.0",
+        ),
+        "domain.core must be left out with a non-Newtonian [fluid.rheology]",
+    ),
+];
+
+#[test]
+fn bad_stretching_exits_2_naming_the_key_and_the_rule() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = stretched_cavity();
+    for (i, (what, (from, to), expected)) in STRETCH_CASES.iter().enumerate() {
+        assert!(base.contains(from), "{what}: the edit must apply");
+        let text = base.replacen(from, to, 1);
+        rejected_with(
+            dir.path(),
+            &format!("stretch_{i:02}"),
+            &text,
+            what,
+            expected,
+        );
+    }
+}
+
+#[test]
+fn a_sphere_whose_kernels_leave_the_core_exits_2() {
+    let dir = tempfile::tempdir().unwrap();
+    // The small settling box stretched along x: a core of 0.010 m in the middle, too narrow for
+    // the sphere of 0.008 m and its kernels' 2 cells on either side.
+    let text = SMALL_SETTLING.replacen(
+        "cells = [24, 24, 32]\n",
+        "cells = [22, 24, 32]\n\n[domain.core]\nlower = [0.007, 0.0, 0.0]\nsize = [0.010, 0.024, 0.032]\ncells = [10, 24, 32]\n",
+        1,
+    );
+    rejected_with(
+        dir.path(),
+        "outside_core",
+        &text,
+        "a sphere reaching beyond the core",
+        "particles[0].position[0] must keep the sphere and its kernels (radius + 2 cells) inside the uniform core along x",
+    );
+}

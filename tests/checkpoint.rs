@@ -347,3 +347,80 @@ fn a_settling_column_paused_and_resumed_reaches_the_same_terminal_state() {
     assert_eq!(summary_without_wall_time(&halves)["status"], "arrested");
     assert_same_outputs(&straight, &halves);
 }
+
+/// A sphere settling in water through the uniform core of a box stretched along x and y (5
+/// cells growing by about 1.06 on each side of a 24-cell core), 12 steps.
+const STRETCHED_SETTLING: &str = r#"
+[domain]
+size = [0.036, 0.036, 0.032]
+cells = [34, 34, 32]
+
+[domain.core]
+lower = [0.006, 0.006, 0.0]
+size = [0.024, 0.024, 0.032]
+cells = [24, 24, 32]
+
+[boundary]
+x_min = "wall"
+x_max = "wall"
+y_min = "wall"
+y_max = "wall"
+z_min = "wall"
+z_max = "wall"
+
+[fluid]
+density = 1000.0
+viscosity = 0.05
+gravity = [0.0, 0.0, -9.81]
+
+[time]
+steps = 12
+cfl = 0.5
+
+[output]
+series_every = 2
+fields_interval = 0.002
+
+[[particles]]
+diameter = 0.008
+density = 1500.0
+position = [0.018, 0.018, 0.02]
+"#;
+
+#[test]
+fn a_run_on_a_stretched_grid_paused_and_resumed_is_bit_for_bit_the_run_never_stopped() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("stretched.toml"), STRETCHED_SETTLING).unwrap();
+    let out = settle(&["run", "stretched.toml", "--out", "straight"], dir.path());
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let out = settle(
+        &[
+            "run",
+            "stretched.toml",
+            "--out",
+            "halves",
+            "--pause-at-step",
+            "6",
+        ],
+        dir.path(),
+    );
+    assert_eq!(
+        out.status.code(),
+        Some(3),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let out = settle(&["run", "--resume", "halves", "--threads", "1"], dir.path());
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_same_outputs(&dir.path().join("straight"), &dir.path().join("halves"));
+}

@@ -79,5 +79,24 @@ def particles(path):
     assert a["velocity"].shape == (n, 3) and (a["diameter"] > 0).all()
 
 
+def stretched(path):
+    """A linear field on a grid stretched along x: the real vertex coordinates (given beside the
+    file, one per line) come back, and each cell's u = x lies between its two faces."""
+    grid = read(path)
+    expected = [float(line) for line in open(path + ".x")]
+    x = vtk_to_numpy(grid.GetXCoordinates())
+    assert len(x) == len(expected), (len(x), len(expected))
+    assert max(abs(a - b) for a, b in zip(x, expected)) < 1e-14, (x, expected)
+    widths = x[1:] - x[:-1]
+    assert widths.max() / widths.min() > 1.2, widths
+    a = arrays(grid)
+    nx = len(x) - 1
+    for n, u in enumerate(a["velocity"]):
+        i = n % nx
+        assert x[i] < u[0] < x[i + 1], (n, u[0], x[i], x[i + 1])
+        assert abs(a["divergence"][n] - 3.0) < 1e-11, (n, a["divergence"][n])
+    print(f"stretched field: {len(a['velocity'])} cells on the real coordinates")
+
+
 if __name__ == "__main__":
-    {"linear": linear, "pvd": pvd}[sys.argv[1]](sys.argv[2])
+    {"linear": linear, "pvd": pvd, "stretched": stretched}[sys.argv[1]](sys.argv[2])

@@ -3,7 +3,7 @@
 
 mod common;
 use common::{settle, SMALL_CAVITY, SMALL_SETTLING};
-use settle::grid::{Boundary, Field, Grid};
+use settle::grid::{AxisCoordinates, Boundary, Field, Grid};
 use std::process::Command;
 
 fn python_has_vtk() -> bool {
@@ -76,6 +76,47 @@ fn linear_field_round_trips_through_vtk() {
     let water = settle::rheology::Rheology::Newtonian { viscosity: 1e-3 };
     settle::run::write_fields(&path, &grid, &velocity, &pressure, &water).unwrap();
     python("linear", &[path.to_str().unwrap()]);
+}
+
+#[test]
+fn stretched_coordinates_round_trip_through_vtk() {
+    if !require_vtk() {
+        return;
+    }
+    let wall = Boundary::Wall { velocity: [0.0; 3] };
+    let x = AxisCoordinates::stretched(1.0, 0.5, 4, [3, 3], [1.1, 1.1], false);
+    let grid = Grid::from_axes(
+        [
+            x,
+            AxisCoordinates::uniform(3, 0.5, 2.0),
+            AxisCoordinates::uniform(2, 0.5, 3.0),
+        ],
+        [[wall; 2]; 3],
+    );
+    // u = x, v = 10 + y, w = 100 + z on the faces: ∇·u = 3 on any grid.
+    let mut velocity: [Field; 3] = std::array::from_fn(|_| Field::zeros(grid.cells));
+    for (c, field) in velocity.iter_mut().enumerate() {
+        for k in 0..grid.cells[2] + 2 {
+            for j in 0..grid.cells[1] + 2 {
+                for i in 0..grid.cells[0] + 2 {
+                    let face = grid.face(c, [i, j, k][c]);
+                    field.set(i, j, k, [0.0, 10.0, 100.0][c] + face);
+                }
+            }
+        }
+    }
+    let pressure = Field::zeros(grid.cells);
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("stretched.vtr");
+    let water = settle::rheology::Rheology::Newtonian { viscosity: 1e-3 };
+    settle::run::write_fields(&path, &grid, &velocity, &pressure, &water).unwrap();
+    let coordinates: Vec<String> = grid
+        .vertex_coordinates(0)
+        .iter()
+        .map(|x| format!("{x:.17e}"))
+        .collect();
+    std::fs::write(dir.path().join("stretched.vtr.x"), coordinates.join("\n")).unwrap();
+    python("stretched", &[path.to_str().unwrap()]);
 }
 
 #[test]

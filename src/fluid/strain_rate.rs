@@ -3,10 +3,11 @@
 //!
 //! Each component lives where its differences are centred:
 //!
-//! * the normal rates at cell centres, $D_{cc} = (u_c|_{c+} - u_c|_{c-})/h_c$;
+//! * the normal rates at cell centres, $D_{cc} = (u_c|_{c+} - u_c|_{c-})/w_c$ ($w$ the cell's
+//!   width);
 //! * the shear rates on the cell edges parallel to the third axis $t$,
-//!   $D_{ab} = \tfrac12\left(\delta_a u_b/h_a + \delta_b u_a/h_b\right)$, node-centred along
-//!   $a$ and $b$ (edge `t` holds the pair $a, b \ne t$).
+//!   $D_{ab} = \tfrac12\left(\delta_a u_b/s_a + \delta_b u_a/s_b\right)$ ($s$ the span between the
+//!   centres either side), node-centred along $a$ and $b$ (edge `t` holds the pair $a, b \ne t$).
 //!
 //! Wall ghosts are those of `grid::fill_velocity_ghosts` (linear: $u_g = 2u_w - u_1$), so the
 //! shear rate on a no-slip wall is $2(u_1 - u_w)/h$: the same closure the coupled viscous
@@ -17,7 +18,9 @@
 //! kind.
 
 use crate::grid::{fill_strain_ghosts, Centring, Field, Grid, Layout};
-use crate::parallel::{for_each_point, IndexBox, SharedMut, PARALLEL_THRESHOLD};
+use crate::parallel::{
+    for_each_indexed_point, for_each_point, IndexBox, SharedMut, PARALLEL_THRESHOLD,
+};
 use rayon::prelude::*;
 
 /// The axes $(a, b)$ of the shear rate held on the edges along `t`.
@@ -143,14 +146,15 @@ impl StrainRate {
     ) {
         let dims = velocity[0].dims;
         let stride = [1, dims[0], dims[0] * dims[1]];
-        let inv_h = grid.spacing.map(|h| 1.0 / h);
+        let axes = &grid.axes;
         for (c, out) in self.normal.iter_mut().enumerate() {
-            let (u, s, scale) = (&velocity[c].data, stride[c], inv_h[c]);
+            let (u, s) = (&velocity[c].data, stride[c]);
             let w = weight.map(|w| &w.centre.data);
             let os = SharedMut::new(&mut out.data);
             // SAFETY: every point is written by exactly one task.
-            for_each_point(dims, centre_box(grid), |n| unsafe {
+            for_each_indexed_point(dims, centre_box(grid), |n, index| unsafe {
                 let factor = w.map_or(1.0, |w| w[n]);
+                let scale = axes[c].inverse_width(index[c]);
                 os.set(n, (u[n] - u[n - s]) * scale * factor)
             });
         }
@@ -158,12 +162,16 @@ impl StrainRate {
             let (a, b) = edge_axes(t);
             let (ua, ub) = (&velocity[a].data, &velocity[b].data);
             let (sa, sb) = (stride[a], stride[b]);
-            let (ha, hb) = (0.5 * inv_h[a], 0.5 * inv_h[b]);
             let w = weight.map(|w| &w.edges[t].data);
             let os = SharedMut::new(&mut out.data);
             // SAFETY: as above.
-            for_each_point(dims, edge_box(grid, t), |n| unsafe {
+            for_each_indexed_point(dims, edge_box(grid, t), |n, index| unsafe {
                 let factor = w.map_or(1.0, |w| w[n]);
+                // Half the inverse spans between the centres on either side of the edge.
+                let (ha, hb) = (
+                    0.5 * axes[a].inverse_span(index[a]),
+                    0.5 * axes[b].inverse_span(index[b]),
+                );
                 os.set(
                     n,
                     ((ub[n + sa] - ub[n]) * ha + (ua[n + sb] - ua[n]) * hb) * factor,

@@ -1,4 +1,5 @@
-//! Field snapshots: cell-centred velocity $\bar u_c = \tfrac12(u_c|_- + u_c|_+)$, pressure,
+//! Field snapshots: cell-centred velocity $\bar u_c = (1 - \theta) u_c|_- + \theta u_c|_+$ (the
+//! linear interpolation to the centre, $\theta = \tfrac12$ on a uniform axis), pressure,
 //! divergence and the yield diagnostics of `fluid::YieldDiagnostics` (strain-rate magnitude,
 //! apparent viscosity, stress invariant $|\tau|$, yielded mask $|\tau| > \tau_y$), as a VTK
 //! rectilinear grid; the particles as VTK poly data (one vertex per sphere with its diameter,
@@ -143,7 +144,10 @@ pub fn write_fields(
             for i in 1..=nx {
                 let n = pressure.index(i, j, k);
                 for (c, field) in velocity.iter().enumerate() {
-                    centred.push(0.5 * (field.data[n - field.stride(c)] + field.data[n]));
+                    let theta = grid.axes[c].fraction([i, j, k][c]);
+                    centred.push(
+                        (1.0 - theta) * field.data[n - field.stride(c)] + theta * field.data[n],
+                    );
                 }
                 p.push(pressure.data[n]);
                 div.push(divergence.data[n]);

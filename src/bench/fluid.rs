@@ -1,6 +1,7 @@
 //! `settle bench fluid` and `settle bench yield-stress`: the whole fluid step (advection,
 //! viscous solve, projection) on a 3-D lid-driven cavity, $n^3$ cells, $Re = U L \rho/\mu = 100$,
-//! CFL 0.5, default solver tolerances.
+//! CFL 0.5, default solver tolerances; optionally on a grid stretched outside a central core
+//! (`--stretched`: $n/2$ core cells per axis, $n/4$ on each side growing by 1.09).
 //!
 //! The yield-stress case is the same cavity filled with a Bingham fluid, $\mu_p = 0.01$ Pa s and
 //! $Bi = \tau_y L/(\mu_p U) = 10$, regularised by bi-viscosity with $\mu_0 = C \mu_p$: the
@@ -40,14 +41,15 @@ pub struct FluidBench {
 }
 
 /// The benchmark case as a case file, so it is validated like any other; `fluid` is the
-/// viscosity key or the rheology table.
-fn cavity_case(n: usize, divergence_tolerance: f64, fluid: &str) -> String {
+/// viscosity key or the rheology table, `core` a `[domain.core]` table or nothing.
+fn cavity_case(n: usize, divergence_tolerance: f64, fluid: &str, core: &str) -> String {
     let h = 1.0 / n as f64;
     format!(
         r#"
 [domain]
 size = [1.0, 1.0, 1.0]
 cells = [{n}, {n}, {n}]
+{core}
 [boundary]
 x_min = "wall"
 x_max = "wall"
@@ -68,14 +70,33 @@ divergence_tolerance = {divergence_tolerance:e}
     )
 }
 
-/// The Newtonian cavity: `warmup` untimed steps, then `steps` timed ones, on the current pool.
+/// The `[domain.core]` of the stretched cavity: $n/2$ cells in a centred core of width $L$ and
+/// $n/4$ on each side growing by 1.09, $L = 1/(1 + 4S/n)$ with $S = \sum_{m=1}^{n/4} 1.09^m$.
+fn stretched_core(n: usize) -> String {
+    let growth: f64 = (1..=n / 4).map(|m| 1.09f64.powi(m as i32)).sum();
+    let width = 1.0 / (1.0 + 4.0 * growth / n as f64);
+    let lower = 0.5 * (1.0 - width);
+    let half = n / 2;
+    format!(
+        "[domain.core]\nlower = [{lower:e}, {lower:e}, {lower:e}]\nsize = [{width:e}, {width:e}, {width:e}]\ncells = [{half}, {half}, {half}]"
+    )
+}
+
+/// The Newtonian cavity: `warmup` untimed steps, then `steps` timed ones, on the current pool;
+/// on a grid stretched outside a core of half the cells per axis when `stretched`.
 pub fn bench_fluid(
     n: usize,
     steps: usize,
     warmup: usize,
     divergence_tolerance: f64,
+    stretched: bool,
 ) -> Result<FluidBench, crate::config::CaseError> {
-    let text = cavity_case(n, divergence_tolerance, "viscosity = 0.01");
+    let core = if stretched {
+        stretched_core(n)
+    } else {
+        String::new()
+    };
+    let text = cavity_case(n, divergence_tolerance, "viscosity = 0.01", &core);
     bench_case(&Case::from_toml(&text, "bench cavity")?, steps, warmup)
 }
 
@@ -91,7 +112,7 @@ pub fn bench_yield_stress(
         "[fluid.rheology]\nmodel = \"bingham\"\nyield_stress = 0.1\nplastic_viscosity = 0.01\nregularisation = \"bi-viscosity\"\nplateau_viscosity = {:e}",
         0.01 * contrast
     );
-    let text = cavity_case(n, 1e-9, &table);
+    let text = cavity_case(n, 1e-9, &table, "");
     bench_case(
         &Case::from_toml(&text, "bench Bingham cavity")?,
         steps,

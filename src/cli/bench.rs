@@ -110,6 +110,10 @@ pub struct FluidArgs {
     /// Print the results as JSON.
     #[arg(long)]
     pub json: bool,
+    /// Stretch the grid outside a central core of n/2 cells per axis (n/4 on each side growing
+    /// by 1.09); n must be a multiple of 4.
+    #[arg(long)]
+    pub stretched: bool,
 }
 
 pub fn run(command: BenchCommand) -> Result<(), Failure> {
@@ -122,7 +126,13 @@ pub fn run(command: BenchCommand) -> Result<(), Failure> {
     let mut results: Vec<FluidBench> = Vec::new();
     for threads in thread_counts(args.threads) {
         let result = with_threads(Some(threads), || {
-            bench_fluid(args.n, args.steps as usize, 5, args.divergence_tolerance)
+            bench_fluid(
+                args.n,
+                args.steps as usize,
+                5,
+                args.divergence_tolerance,
+                args.stretched,
+            )
         })?
         .map_err(|e| Failure::bad_input(e.to_string()))?;
         if !args.json {
@@ -160,7 +170,7 @@ fn run_yield_stress(args: YieldStressArgs) -> Result<(), Failure> {
     let steps = args.steps as usize;
     let warmup = 10;
     let threads = args.threads.map(usize::from);
-    let newtonian = with_threads(threads, || bench_fluid(args.n, steps, warmup, 1e-9))?
+    let newtonian = with_threads(threads, || bench_fluid(args.n, steps, warmup, 1e-9, false))?
         .map_err(|e| Failure::bad_input(e.to_string()))?;
     let mut results = vec![newtonian.clone()];
     if !args.json {

@@ -10,8 +10,35 @@
 //! and kinetic energy on a divergence-free field (central, no numerical dissipation); on a
 //! stretched grid the linear weights keep it second order. Ghosts must be filled first.
 
-use crate::grid::{Field, Grid};
+use crate::grid::{AxisCoordinates, Field, Grid};
 use crate::parallel::{for_each_row, SharedMut};
+
+/// The metrics of one axis at one padded index $m$ that the fluxes read: the interpolation
+/// weights of the lower cell on faces $m$ and $m - 1$, the centre fractions of cells $m + 1$ and
+/// $m$, $1/w_m$ and $1/s_m$.
+#[derive(Clone, Copy)]
+struct Metrics {
+    lower_plus: f64,
+    lower_minus: f64,
+    fraction_above: f64,
+    fraction_below: f64,
+    inverse_width: f64,
+    inverse_span: f64,
+}
+
+impl Metrics {
+    #[inline(always)]
+    fn at(axis: &AxisCoordinates, m: usize) -> Self {
+        Metrics {
+            lower_plus: axis.lower_weight(m),
+            lower_minus: axis.lower_weight(m - 1),
+            fraction_above: axis.fraction(m + 1),
+            fraction_below: axis.fraction(m),
+            inverse_width: axis.inverse_width(m),
+            inverse_span: axis.inverse_span(m),
+        }
+    }
+}
 
 /// Writes $N_c$ into `out[c]` on each component's unknowns.
 pub fn advection(grid: &Grid, velocity: &[Field; 3], out: &mut [Field; 3]) {
@@ -30,27 +57,28 @@ pub fn advection(grid: &Grid, velocity: &[Field; 3], out: &mut [Field; 3]) {
             |j, k| {
                 let row = uc.index(0, j, k);
                 let u = &uc.data;
+                // The y and z metrics are the row's; the x ones change along it.
+                let (along_y, along_z) = (Metrics::at(&axes[1], j), Metrics::at(&axes[2], k));
                 for i in lo..=hi {
                     let n = row + i;
-                    let index = [i, j, k];
+                    let metrics = [Metrics::at(&axes[0], i), along_y, along_z];
+                    let own = &metrics[c];
                     // The weight of the lower cell on this face along c.
-                    let along = axes[c].lower_weight(index[c]);
+                    let along = own.lower_plus;
                     let mut sum = 0.0;
                     for (d, ud_field) in velocity.iter().enumerate() {
                         let sd = strides[d];
                         let ud = &ud_field.data;
                         let flux = if d == c {
                             // u_c at the centres of the cells above and below its face.
-                            let (above, below) =
-                                (axes[c].fraction(index[c] + 1), axes[c].fraction(index[c]));
+                            let (above, below) = (own.fraction_above, own.fraction_below);
                             let plus = (1.0 - above) * u[n] + above * u[n + sc];
                             let minus = (1.0 - below) * u[n - sc] + below * u[n];
-                            (plus * plus - minus * minus) * axes[c].inverse_span(index[c])
+                            (plus * plus - minus * minus) * own.inverse_span
                         } else {
-                            let (plus_weight, minus_weight) = (
-                                axes[d].lower_weight(index[d]),
-                                axes[d].lower_weight(index[d] - 1),
-                            );
+                            let across = &metrics[d];
+                            let (plus_weight, minus_weight) =
+                                (across.lower_plus, across.lower_minus);
                             let carrier_plus = along * ud[n] + (1.0 - along) * ud[n + sc];
                             let carrier_minus =
                                 along * ud[n - sd] + (1.0 - along) * ud[n - sd + sc];
@@ -58,7 +86,7 @@ pub fn advection(grid: &Grid, velocity: &[Field; 3], out: &mut [Field; 3]) {
                             let carried_minus =
                                 minus_weight * u[n - sd] + (1.0 - minus_weight) * u[n];
                             (carrier_plus * carried_plus - carrier_minus * carried_minus)
-                                * axes[d].inverse_width(index[d])
+                                * across.inverse_width
                         };
                         sum += flux;
                     }

@@ -72,7 +72,7 @@ impl Viscous {
     ) -> [SolveStats; 3] {
         std::array::from_fn(|c| {
             let operator = &mut self.operators[c];
-            operator.sigma = sigma;
+            operator.set_sigma(sigma);
             add_wall_sources(grid, c, operator.kappa, &mut rhs[c]);
             let scale = rhs[c].data.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             let tolerance = (self.tolerance * scale).max(f64::MIN_POSITIVE);

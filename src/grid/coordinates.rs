@@ -39,6 +39,9 @@ pub struct AxisCoordinates {
     /// Centre distances $s_f$ across face $f$, padded $0..=n$ (and a copy of the ghost's width
     /// at $n+1$).
     spans: Vec<f64>,
+    /// The weight of cell $f$ on face $f$ in the interpolation between cells $f$ and $f+1$,
+    /// padded $0..=n$ (and $\tfrac12$ at $n+1$).
+    lower_weights: Vec<f64>,
     /// $1/w_c$ and $1/s_f$, by padded index.
     inverse_widths: Vec<f64>,
     inverse_spans: Vec<f64>,
@@ -60,6 +63,7 @@ impl AxisCoordinates {
                 .map(|i| origin + (i as f64 - 0.5) * spacing)
                 .collect(),
             fractions: vec![0.5; n + 2],
+            lower_weights: vec![0.5; n + 2],
             widths: vec![spacing; n + 2],
             spans: vec![spacing; n + 2],
             inverse_widths: vec![1.0 / spacing; n + 2],
@@ -112,10 +116,15 @@ impl AxisCoordinates {
             .collect();
         spans.push(padded[n + 1]);
         let length = faces[n] - faces[0];
+        let mut lower_weights: Vec<f64> = (0..=n)
+            .map(|f| fractions[f + 1] * padded[f + 1] / spans[f])
+            .collect();
+        lower_weights.push(0.5);
         AxisCoordinates {
             faces,
             centres,
             fractions,
+            lower_weights,
             inverse_widths: padded.iter().map(|w| 1.0 / w).collect(),
             inverse_spans: spans.iter().map(|s| 1.0 / s).collect(),
             length,
@@ -204,7 +213,7 @@ impl AxisCoordinates {
     /// (the weight of cell `f + 1` is one minus it): $\theta_{f+1} w_{f+1} / s_f$.
     #[inline(always)]
     pub fn lower_weight(&self, f: usize) -> f64 {
-        self.fractions[f + 1] * self.widths[f + 1] / self.spans[f]
+        self.lower_weights[f]
     }
 
     /// The distances from the face on `side` of the axis (0 lower, 1 upper) to the centres of

@@ -160,6 +160,9 @@ struct Level {
     /// (an axis of one cell drops out of the stencil, so its ghosts are never read).
     ghosts: Layout,
     axes: [AxisStencil; 3],
+    /// $1/(\sigma - \kappa a^0)$ at every point, where the x axis is stretched (its rows have no
+    /// shared coefficients, and the smoother would divide at every point of every sweep).
+    inverse_diagonal: Option<Field>,
     /// Transfers to the next coarser level (absent on the coarsest).
     to_coarser: Option<[AxisTransfer; 3]>,
 }
@@ -168,8 +171,9 @@ struct Level {
 #[derive(Debug, Clone)]
 pub struct StencilOperator {
     levels: Vec<Level>,
-    /// Coefficient of the identity [1/s for the viscous solve, 0 for pressure].
-    pub sigma: f64,
+    /// Coefficient of the identity [1/s for the viscous solve, 0 for pressure]
+    /// ([`StencilOperator::set_sigma`]).
+    sigma: f64,
     /// Coefficient of the Laplacian [m²/s for the viscous solve, 1 for pressure].
     pub kappa: f64,
     has_dirichlet: bool,
@@ -197,6 +201,7 @@ impl StencilOperator {
                     axes: std::array::from_fn(|a| {
                         AxisStencil::new(&geometry.axes[a], layout.centring[a], bc[a])
                     }),
+                    inverse_diagonal: (!geometry.axes[0].uniform).then(|| Field::zeros(cells)),
                     to_coarser: None,
                 }
             })
@@ -214,11 +219,47 @@ impl StencilOperator {
             }));
         }
         let has_dirichlet = bc.iter().flatten().any(|&b| b == AxisBc::Dirichlet);
-        StencilOperator {
+        let mut operator = StencilOperator {
             levels,
             sigma,
             kappa,
             has_dirichlet,
+        };
+        operator.set_sigma(sigma);
+        operator
+    }
+
+    /// The coefficient of the identity.
+    pub fn sigma(&self) -> f64 {
+        self.sigma
+    }
+
+    /// Sets the coefficient of the identity (and the inverse diagonals that depend on it).
+    pub fn set_sigma(&mut self, sigma: f64) {
+        self.sigma = sigma;
+        let kappa = self.kappa;
+        for level in &mut self.levels {
+            let [ax, ay, az] = &level.axes;
+            let Some(inverse) = level.inverse_diagonal.as_mut() else {
+                continue;
+            };
+            let dims = inverse.dims;
+            let out = SharedMut::new(&mut inverse.data);
+            for_each_row(
+                level.layout.rows_j(),
+                level.layout.rows_k(),
+                level.layout.unknowns(),
+                |j, k| {
+                    let row = dims[0] * (j + dims[1] * k);
+                    let diag_yz = ay.centre[j] + az.centre[k];
+                    for i in level.layout.range[0].0..=level.layout.range[0].1 {
+                        // SAFETY: each row task writes only its own row.
+                        unsafe {
+                            out.set(row + i, 1.0 / (sigma - kappa * (ax.centre[i] + diag_yz)))
+                        };
+                    }
+                },
+            );
         }
     }
 
@@ -263,15 +304,33 @@ impl StencilOperator {
             if parity(lo) {
                 unsafe { relax(xs, &b.data, row + lo, &coefficients(lo), strides) };
             }
-            if hi > lo + 1 {
+            let first = if parity(lo + 1) { lo + 1 } else { lo + 2 };
+            if hi > lo + 1 && ax.uniform {
                 let interior = coefficients(lo + 1);
-                let mut i = if parity(lo + 1) { lo + 1 } else { lo + 2 };
+                let mut n = row + first;
+                while n < row + hi {
+                    unsafe { relax(xs, &b.data, n, &interior, strides) };
+                    n += 2;
+                }
+            } else if hi > lo + 1 {
+                let inverse = &lv
+                    .inverse_diagonal
+                    .as_ref()
+                    .expect("a stretched x axis")
+                    .data;
+                let across = [ay.minus[j], ay.plus[j], az.minus[k], az.plus[k]];
+                let mut i = first;
                 while i < hi {
-                    if ax.uniform {
-                        unsafe { relax(xs, &b.data, row + i, &interior, strides) };
-                    } else {
-                        unsafe { relax(xs, &b.data, row + i, &coefficients(i), strides) };
-                    }
+                    let n = row + i;
+                    let links = [
+                        ax.minus[i],
+                        ax.plus[i],
+                        across[0],
+                        across[1],
+                        across[2],
+                        across[3],
+                    ];
+                    unsafe { relax_scaled(xs, &b.data, n, inverse[n], kappa, &links, strides) };
                     i += 2;
                 }
             }
@@ -330,6 +389,30 @@ unsafe fn relax(x: SharedMut, b: &[f64], n: usize, c: &[f64; 7], [sx, sy, sz]: [
         + c[5] * x.get(n - sz)
         + c[6] * x.get(n + sz);
     x.set(n, value);
+}
+
+/// One Gauss–Seidel update $x_n = d_n (b_n + \kappa \sum_m a_{nm} x_m)$ with the inverse diagonal
+/// $d_n$ and the six links $a_{nm}$ (x−, x+, y−, y+, z−, z+).
+///
+/// # Safety
+/// As for [`relax`].
+#[inline(always)]
+unsafe fn relax_scaled(
+    x: SharedMut,
+    b: &[f64],
+    n: usize,
+    inverse_diagonal: f64,
+    kappa: f64,
+    a: &[f64; 6],
+    [sx, sy, sz]: [usize; 3],
+) {
+    let links = a[0] * x.get(n - sx)
+        + a[1] * x.get(n + sx)
+        + a[2] * x.get(n - sy)
+        + a[3] * x.get(n + sy)
+        + a[4] * x.get(n - sz)
+        + a[5] * x.get(n + sz);
+    x.set(n, inverse_diagonal * (b[n] + kappa * links));
 }
 
 /// `target = T source` (or `target += T source` when `add`) on the unknowns of `layout`, for the

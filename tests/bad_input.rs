@@ -53,6 +53,27 @@ const CASES: &[(&str, (&str, &str), &str)] = &[
     ),
     ("missing face", ("x_min = \"wall\"\n", ""), "boundary.x_min"),
     (
+        "free stream without its velocity",
+        ("x_min = \"wall\"", "x_min = \"free-stream\""),
+        "boundary.x_min.velocity",
+    ),
+    (
+        "free-stream and periodic faces on one axis",
+        (
+            "z_max = \"periodic\"",
+            "z_max = { type = \"free-stream\", velocity = [1.0, 0.0, 0.0] }",
+        ),
+        "boundary.z_max must be periodic, since its opposite face boundary.z_min is",
+    ),
+    (
+        "a velocity on an outflow face",
+        (
+            "x_max = \"wall\"",
+            "x_max = { type = \"outflow\", velocity = [1.0, 0.0, 0.0] }",
+        ),
+        "boundary.x_max.velocity must be given only for a wall or a free stream",
+    ),
+    (
         "missing viscosity",
         ("viscosity = 0.01\n", ""),
         "fluid.viscosity",
@@ -634,5 +655,24 @@ fn a_sphere_whose_kernels_leave_the_core_exits_2() {
         &text,
         "a sphere reaching beyond the core",
         "particles[0].position[0] must keep the sphere and its kernels (radius + 2 cells) inside the uniform core along x",
+    );
+}
+
+#[test]
+fn a_yield_stress_fluid_with_a_far_field_face_exits_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = SMALL_CAVITY
+        .replacen("x_max = \"wall\"", "x_max = \"outflow\"", 1)
+        .replacen(
+            "viscosity = 0.01",
+            "[fluid.rheology]\nmodel = \"bingham\"\nyield_stress = 0.1\nplastic_viscosity = 0.01\nregularisation = \"papanastasiou\"\nexponent = 100.0",
+            1,
+        );
+    rejected_with(
+        dir.path(),
+        "yield_outflow",
+        &text,
+        "a yield-stress fluid leaving through an outflow face",
+        "boundary must have no free-stream or outflow face with a non-Newtonian [fluid.rheology]",
     );
 }

@@ -119,9 +119,12 @@ pub(super) fn raw_boundaries(grid: &crate::grid::Grid) -> RawBoundaries {
 
 fn boundary_value(boundary: &Boundary) -> toml::Value {
     match boundary {
-        Boundary::Wall { velocity } if velocity.iter().any(|&v| v != 0.0) => {
+        Boundary::Wall { velocity } | Boundary::FreeStream { velocity }
+            if velocity.iter().any(|&v| v != 0.0)
+                || matches!(boundary, Boundary::FreeStream { .. }) =>
+        {
             let mut table = toml::Table::new();
-            table.insert("type".into(), toml::Value::String("wall".into()));
+            table.insert("type".into(), toml::Value::String(boundary.name().into()));
             table.insert(
                 "velocity".into(),
                 toml::Value::Array(velocity.iter().map(|&v| toml::Value::Float(v)).collect()),

@@ -53,12 +53,12 @@ pub struct ContactSetup {
 }
 
 impl ContactSetup {
-    /// The contact walls: each non-periodic face of `grid`'s domain (moving with its wall
-    /// velocity), then the pipe.
+    /// The contact walls: each solid face of `grid`'s domain (moving with its wall velocity;
+    /// far-field faces are not walls), then the pipe.
     pub fn walls(&self, grid: &Grid) -> Vec<Wall> {
         let mut walls = Vec::new();
         for a in (0..3).filter(|&a| !grid.is_periodic(a)) {
-            for side in 0..2 {
+            for side in (0..2).filter(|&side| grid.boundaries[a][side].is_solid()) {
                 let mut point = Vector3::from(std::array::from_fn::<f64, 3, _>(|a| grid.lower(a)));
                 point[a] += side as f64 * grid.length(a);
                 let mut normal = Vector3::zeros();
@@ -221,7 +221,7 @@ pub(super) fn contacts(
             material(ck, i, m, smallest, settings.impact_velocity)?,
         ));
     }
-    let has_faces = (0..3).any(|a| !grid.is_periodic(a));
+    let has_faces = grid.boundaries.iter().flatten().any(|b| b.is_solid());
     let wall_material = if has_faces || table.pipe.is_some() {
         material_index(
             ck,

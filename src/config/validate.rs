@@ -177,6 +177,18 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
             ))
         }
     };
+    let far_field = grid
+        .boundaries
+        .iter()
+        .flatten()
+        .any(|b| matches!(b, Boundary::FreeStream { .. } | Boundary::Outflow));
+    if far_field && rheology.constant_viscosity().is_none() {
+        return Err(ck.invalid(
+            "boundary",
+            "have no free-stream or outflow face with a non-Newtonian [fluid.rheology], for now (they are validated for Newtonian fluids only)",
+            "a far-field face",
+        ));
+    }
     if !grid.is_uniform() && rheology.constant_viscosity().is_none() {
         return Err(ck.invalid(
             "domain.core",
@@ -344,7 +356,7 @@ pub(super) fn boundaries(
     let raw = raw.ok_or_else(|| {
         ck.missing(
             "boundary",
-            "a [boundary] table with x_min … z_max, each periodic, wall or free-slip",
+            "a [boundary] table with x_min … z_max, each periodic, wall, free-slip, free-stream or outflow",
         )
     })?;
     let faces = raw.faces();
@@ -353,7 +365,7 @@ pub(super) fn boundaries(
         let key = format!("boundary.{name}");
         let value = value
             .as_ref()
-            .ok_or_else(|| ck.missing(&key, "\"periodic\", \"wall\", \"free-slip\" or { type = \"wall\", velocity = [u, v, w] }"))?;
+            .ok_or_else(|| ck.missing(&key, "\"periodic\", \"wall\", \"free-slip\", \"outflow\", { type = \"wall\", velocity = [u, v, w] } or { type = \"free-stream\", velocity = [u, v, w] }"))?;
         result[f / 2][f % 2] = boundary(ck, &key, value, f / 2)?;
     }
     for (a, sides) in result.iter().enumerate() {
@@ -384,7 +396,7 @@ fn boundary(
     value: &toml::Value,
     axis: usize,
 ) -> Result<Boundary, CaseError> {
-    let kinds = "one of \"periodic\", \"wall\", \"free-slip\"";
+    let kinds = "one of \"periodic\", \"wall\", \"free-slip\", \"free-stream\", \"outflow\"";
     let (kind, velocity) = match value {
         toml::Value::String(s) => (s.as_str(), None),
         toml::Value::Table(t) => {
@@ -410,6 +422,8 @@ fn boundary(
         "periodic" => Boundary::Periodic,
         "free-slip" => Boundary::FreeSlip,
         "wall" => Boundary::Wall { velocity: [0.0; 3] },
+        "free-stream" => Boundary::FreeStream { velocity: [0.0; 3] },
+        "outflow" => Boundary::Outflow,
         other => {
             return Err(ck.invalid(
                 &format!("{key}.type"),
@@ -418,12 +432,15 @@ fn boundary(
             ))
         }
     };
+    let vkey = format!("{key}.velocity");
     let Some(velocity) = velocity else {
+        if matches!(parsed, Boundary::FreeStream { .. }) {
+            return Err(ck.missing(&vkey, "the free stream's velocity [u, v, w] in m/s"));
+        }
         return Ok(parsed);
     };
-    let vkey = format!("{key}.velocity");
-    if !matches!(parsed, Boundary::Wall { .. }) {
-        return Err(ck.invalid(&vkey, "be given only for a wall", velocity));
+    if !matches!(parsed, Boundary::Wall { .. } | Boundary::FreeStream { .. }) {
+        return Err(ck.invalid(&vkey, "be given only for a wall or a free stream", velocity));
     }
     let values: Vec<f64> = match velocity {
         toml::Value::Array(items) => items
@@ -439,6 +456,9 @@ fn boundary(
         other => return Err(ck.invalid(&vkey, "be three numbers [u, v, w] in m/s", other)),
     };
     let velocity = ck.finite3(&vkey, [values[0], values[1], values[2]])?;
+    if matches!(parsed, Boundary::FreeStream { .. }) {
+        return Ok(Boundary::FreeStream { velocity });
+    }
     if velocity[axis] != 0.0 {
         return Err(ck.invalid(
             &format!("{vkey}[{axis}]"),

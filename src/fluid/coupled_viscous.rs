@@ -73,7 +73,7 @@ impl CoupledViscous {
     ) -> Self {
         let mut homogeneous = grid.clone();
         for side in homogeneous.boundaries.iter_mut().flatten() {
-            if let Boundary::Wall { velocity } = side {
+            if let Boundary::Wall { velocity } | Boundary::FreeStream { velocity } = side {
                 *velocity = [0.0; 3];
             }
         }
@@ -84,10 +84,11 @@ impl CoupledViscous {
                 std::array::from_fn(
                     |side| match (grid.boundaries[a][side], layout.centring[a]) {
                         (Boundary::Periodic, _) => AxisBc::Periodic,
-                        (_, Centring::Node) | (Boundary::Wall { .. }, Centring::Cell) => {
+                        (_, Centring::Node)
+                        | (Boundary::Wall { .. } | Boundary::FreeStream { .. }, Centring::Cell) => {
                             AxisBc::Dirichlet
                         }
-                        (Boundary::FreeSlip, Centring::Cell) => AxisBc::Neumann,
+                        (Boundary::FreeSlip | Boundary::Outflow, Centring::Cell) => AxisBc::Neumann,
                     },
                 )
             });

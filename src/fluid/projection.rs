@@ -10,9 +10,11 @@
 //! $r$, the tolerance is stated physically, $\max|\nabla\cdot u^{n+1}|\,\Delta t \le \epsilon$, and
 //! becomes $\max|r| \le \epsilon\, \alpha_0 \rho / \Delta t^2$.
 
-use crate::grid::{wrap_periodic, Field, Grid};
+use crate::grid::{wrap_periodic, Boundary, Field, Grid};
 use crate::parallel::{for_each_row, SharedMut};
-use crate::solvers::{AxisBc, Multigrid, MultigridSettings, SolveStats, StencilOperator};
+use crate::solvers::{
+    dirichlet_wall_slope, AxisBc, Multigrid, MultigridSettings, SolveStats, StencilOperator,
+};
 
 use super::divergence_field;
 
@@ -34,11 +36,11 @@ impl Projection {
     pub fn new(grid: &Grid, tolerance: f64, max_cycles: usize) -> Self {
         let layout = grid.cell_layout();
         let bc = std::array::from_fn(|a| {
-            if grid.is_periodic(a) {
-                [AxisBc::Periodic; 2]
-            } else {
-                [AxisBc::Neumann; 2]
-            }
+            std::array::from_fn(|side| match grid.boundaries[a][side] {
+                Boundary::Periodic => AxisBc::Periodic,
+                Boundary::Outflow => AxisBc::Dirichlet,
+                _ => AxisBc::Neumann,
+            })
         });
         // A = -∇²: σ = 0, κ = 1.
         let operator = StencilOperator::new(layout, &grid.axes, bc, 0.0, 1.0);
@@ -100,6 +102,7 @@ impl Projection {
         );
         wrap_periodic(&mut self.increment, self.operator.layout());
         subtract_gradient(grid, &self.increment, dt / (alpha0 * density), velocity);
+        correct_outflow(grid, &self.increment, dt / (alpha0 * density), velocity);
         stats
     }
 }
@@ -127,5 +130,47 @@ pub fn subtract_gradient(grid: &Grid, phi: &Field, scale: f64, velocity: &mut [F
                 }
             },
         );
+    }
+}
+
+/// Subtracts `scale` times the gradient of `phi` from the normal velocity on each outflow face,
+/// where $\phi = 0$: the slope there of the parabola through the face and the two centres inside
+/// (the flux of the Poisson operator's Dirichlet closure), so that the cells next to the face are
+/// divergence-free too.
+pub fn correct_outflow(grid: &Grid, phi: &Field, scale: f64, velocity: &mut [Field; 3]) {
+    for axis in 0..3 {
+        let n = grid.cells[axis];
+        for side in 0..2 {
+            if grid.boundaries[axis][side] != Boundary::Outflow {
+                continue;
+            }
+            let (b, c) = dirichlet_wall_slope(&grid.axes[axis], side);
+            let (face, first, second, sign) = if side == 0 {
+                (0, 1, 2, 1.0)
+            } else {
+                (n, n, n - 1, -1.0)
+            };
+            let field = &mut velocity[axis];
+            let dims = field.dims;
+            let mut index = [0usize; 3];
+            let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
+            for q in 1..dims[v] - 1 {
+                for p in 1..dims[u] - 1 {
+                    index[u] = p;
+                    index[v] = q;
+                    let at = |m: usize, index: &mut [usize; 3]| {
+                        index[axis] = m;
+                        phi.index(index[0], index[1], index[2])
+                    };
+                    let (one, two, target) = (
+                        at(first, &mut index),
+                        at(second, &mut index),
+                        at(face, &mut index),
+                    );
+                    let gradient = sign * (b * phi.data[one] - c * phi.data[two]);
+                    field.data[target] -= scale * gradient;
+                }
+            }
+        }
     }
 }

@@ -4,7 +4,8 @@
 //!   = -(\beta_0 N^n + \beta_1 N^{n-1}) - \frac{\nabla p^\sharp}{\rho} +
 //!     \frac1\rho\nabla\cdot\big(2\mu\,\mathbf D(u^*)\big) + \mathbf a,$$
 //!
-//! then the projection $u^{n+1} = u^* - \frac{\Delta t}{\alpha_0\rho}\nabla\phi$ and
+//! then the projection $u^{n+1} = u^* - \frac{\Delta t}{\alpha_0\rho}\nabla\phi$ (on an outflow
+//! face too, after its normal velocity is extrapolated from inside) and
 //! $p^{n+1} = p^\sharp + \phi - \mu \nabla\cdot u^*$, with $p^\sharp = p^n$ but where an
 //! immersed boundary moves it (`ImmersedForcing::move_pressure`). A Newtonian fluid's viscous term is
 //! $\nu\nabla^2 u^*$, three decoupled Helmholtz solves (`viscous`); any other rheology is solved
@@ -21,7 +22,7 @@ use super::{
     advection, cfl_time_step, CoupledViscous, ImmersedForcing, NoForcing, Projection, Viscous,
     ViscousResponse,
 };
-use crate::grid::{fill_velocity_ghosts, wrap_periodic, Field, Grid};
+use crate::grid::{extrapolate_outflow, fill_velocity_ghosts, wrap_periodic, Field, Grid};
 use crate::parallel::{for_each_row, SharedMut};
 use crate::rheology::Rheology;
 use crate::solvers::SolveStats;
@@ -338,6 +339,7 @@ impl FluidSolver {
         };
 
         let viscous_done = clock.elapsed().as_secs_f64();
+        extrapolate_outflow(grid, &mut state.velocity);
         fill_velocity_ghosts(grid, &mut state.velocity);
         let response: &mut dyn ViscousResponse = match &mut self.viscous {
             ViscousSolve::Newtonian(v) => v.as_mut(),

@@ -33,8 +33,10 @@ impl Viscous {
                     |side| match (grid.boundaries[a][side], layout.centring[a]) {
                         (Boundary::Periodic, _) => AxisBc::Periodic,
                         (_, Centring::Node) => AxisBc::Dirichlet,
-                        (Boundary::Wall { .. }, Centring::Cell) => AxisBc::Dirichlet,
-                        (Boundary::FreeSlip, Centring::Cell) => AxisBc::Neumann,
+                        (Boundary::Wall { .. } | Boundary::FreeStream { .. }, Centring::Cell) => {
+                            AxisBc::Dirichlet
+                        }
+                        (Boundary::FreeSlip | Boundary::Outflow, Centring::Cell) => AxisBc::Neumann,
                     },
                 )
             });
@@ -104,9 +106,11 @@ fn add_wall_sources(grid: &Grid, c: usize, kappa: f64, rhs: &mut Field) {
     let layout = grid.face_layout(c);
     for a in (0..3).filter(|&a| a != c) {
         for side in 0..2 {
-            let Boundary::Wall { velocity } = grid.boundaries[a][side] else {
+            let boundary = grid.boundaries[a][side];
+            if !boundary.is_dirichlet() {
                 continue;
-            };
+            }
+            let velocity = boundary.velocity();
             let source = kappa * dirichlet_wall_source(&grid.axes[a], side) * velocity[c];
             if source == 0.0 {
                 continue;

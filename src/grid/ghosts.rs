@@ -5,7 +5,9 @@
 //! quadratic no-slip ghost, on a uniform axis $u_g = (8u_w - 6u_1 + u_2)/3$, exact for parabolas,
 //! so that $(u_1 - u_g)/h$ is the second-order wall shear rate $(9u_1 - u_2 - 8u_w)/(3h)$ (the
 //! closure of `solvers::stencil` too; on a stretched axis the same parabola at the mirrored
-//! centre, [`quadratic_ghost_weights`]), or the free-slip ghost $u_g = u_1$. A *correction* of a coupled
+//! centre, [`quadratic_ghost_weights`]), or the free-slip ghost $u_g = u_1$. A free-stream face
+//! is a wall moving with the stream, its normal velocity included; an outflow face has the
+//! zero-gradient ghosts $u_g = u_1$ and keeps the normal velocity the projection gave it. A *correction* of a coupled
 //! viscous solve takes the linear ghost $u_g = -u_1$ instead ([`WallGhost::Linear`]), which keeps
 //! that operator symmetric. Advection reads the ghosts only multiplied by a zero normal velocity.
 
@@ -37,14 +39,25 @@ pub fn fill_velocity_ghosts_with(grid: &Grid, velocity: &mut [Field; 3], closure
                 let boundary = grid.boundaries[axis][side];
                 match (boundary, layout.centring[axis]) {
                     (Boundary::Periodic, _) => {}
-                    (_, Centring::Node) => {
-                        let face = if side == 0 { 0 } else { n };
-                        copy_layer(field, axis, face, |_| face, |_| 0.0);
+                    (Boundary::Outflow, Centring::Node) => {
+                        // The face's own value is the projection's; beyond it, the same.
                         if side == 1 {
-                            copy_layer(field, axis, n + 1, |_| n + 1, |_| 0.0);
+                            copy_layer(field, axis, n + 1, |_| n, |v| v);
                         }
                     }
-                    (Boundary::Wall { velocity }, Centring::Cell) => {
+                    (_, Centring::Node) => {
+                        // A wall's normal velocity is zero, a free stream's its own.
+                        let normal = boundary.velocity()[axis];
+                        let face = if side == 0 { 0 } else { n };
+                        copy_layer(field, axis, face, |_| face, |_| normal);
+                        if side == 1 {
+                            copy_layer(field, axis, n + 1, |_| n + 1, |_| normal);
+                        }
+                    }
+                    (
+                        Boundary::Wall { velocity } | Boundary::FreeStream { velocity },
+                        Centring::Cell,
+                    ) => {
                         let (ghost, inside, next) = if side == 0 {
                             (0, 1, 2)
                         } else {
@@ -65,12 +78,28 @@ pub fn fill_velocity_ghosts_with(grid: &Grid, velocity: &mut [Field; 3], closure
                             }
                         }
                     }
-                    (Boundary::FreeSlip, Centring::Cell) => {
+                    (Boundary::FreeSlip | Boundary::Outflow, Centring::Cell) => {
                         let (ghost, inside) = if side == 0 { (0, 1) } else { (n + 1, n) };
                         copy_layer(field, axis, ghost, |_| inside, |v| v);
                     }
                 }
             }
+        }
+    }
+}
+
+/// Sets the normal velocity on each outflow face to its neighbour's inside,
+/// $\partial u_n/\partial n = 0$: the predictor's value there, which the projection then
+/// corrects (`fluid::Projection`).
+pub fn extrapolate_outflow(grid: &Grid, velocity: &mut [Field; 3]) {
+    for (axis, normal) in velocity.iter_mut().enumerate() {
+        let n = grid.cells[axis];
+        for side in 0..2 {
+            if grid.boundaries[axis][side] != Boundary::Outflow {
+                continue;
+            }
+            let (face, inside) = if side == 0 { (0, 1) } else { (n, n - 1) };
+            copy_layer(normal, axis, face, |_| inside, |v| v);
         }
     }
 }
@@ -81,7 +110,7 @@ pub fn fill_velocity_ghosts_with(grid: &Grid, velocity: &mut [Field; 3], closure
 /// the ghost's centre $-\xi_1$, has the weights $2(\xi_1 + \xi_2)/\xi_2$,
 /// $-(\xi_1 + \xi_2)/(\xi_2 - \xi_1)$ and $2\xi_1^2/(\xi_2(\xi_2 - \xi_1))$; on a uniform axis
 /// $(8, -6, 1)/3$, kept in that form so that uniform grids are unchanged bit for bit.
-fn quadratic_ghost_weights(axis: &AxisCoordinates, side: usize) -> ([f64; 3], f64) {
+pub fn quadratic_ghost_weights(axis: &AxisCoordinates, side: usize) -> ([f64; 3], f64) {
     if axis.uniform {
         return ([8.0, -6.0, 1.0], 3.0);
     }
@@ -158,8 +187,12 @@ pub fn fill_strain_ghosts(grid: &Grid, field: &mut Field, layout: &super::Layout
             let (ghost, inside) = if side == 0 { (0, 1) } else { (n + 1, n) };
             match grid.boundaries[axis][side] {
                 Boundary::Periodic => {}
-                Boundary::Wall { .. } => copy_layer(field, axis, ghost, |_| inside, |v| -v),
-                Boundary::FreeSlip => copy_layer(field, axis, ghost, |_| inside, |v| v),
+                Boundary::Wall { .. } | Boundary::FreeStream { .. } => {
+                    copy_layer(field, axis, ghost, |_| inside, |v| -v)
+                }
+                Boundary::FreeSlip | Boundary::Outflow => {
+                    copy_layer(field, axis, ghost, |_| inside, |v| v)
+                }
             }
         }
     }

@@ -24,7 +24,8 @@ pub use boundary::{Boundary, BoundaryKind};
 pub use coordinates::{geometric_ratio, geometric_widths, AxisCoordinates};
 pub use field::Field;
 pub use ghosts::{
-    fill_strain_ghosts, fill_velocity_ghosts, fill_velocity_ghosts_with, wrap_periodic, WallGhost,
+    extrapolate_outflow, fill_strain_ghosts, fill_velocity_ghosts, fill_velocity_ghosts_with,
+    quadratic_ghost_weights, wrap_periodic, WallGhost,
 };
 pub use staggering::{Centring, Layout};
 

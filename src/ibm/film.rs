@@ -69,13 +69,15 @@ impl FilmRule {
         }
     }
 
-    /// Whether `x` lies closer than `reach` to a wall.
+    /// Whether `x` lies closer than `reach` to a wall (a solid face: far-field faces hold no
+    /// films).
     fn at_wall(&self, x: &Vector3<f64>, reach: f64) -> bool {
         let g = &self.grid;
-        (0..3).filter(|&a| !g.is_periodic(a)).any(|a| {
+        (0..3).any(|a| {
+            let [low, high] = g.boundaries[a].map(|b| b.is_solid());
             let lo = g.lower(a);
             let hi = lo + g.length(a);
-            x[a] - lo < reach || hi - x[a] < reach
+            (low && x[a] - lo < reach) || (high && hi - x[a] < reach)
         })
     }
 
@@ -101,12 +103,13 @@ impl FilmRule {
         let edge = self.thickness * (1.0 + LIFT_MARGIN);
         let g = &self.grid;
         let mut x = *point;
-        for a in (0..3).filter(|&a| !g.is_periodic(a)) {
+        for a in 0..3 {
+            let [low, high] = g.boundaries[a].map(|b| b.is_solid());
             let lo = g.lower(a);
             let hi = lo + g.length(a);
-            if x[a] - lo < self.thickness {
+            if low && x[a] - lo < self.thickness {
                 x[a] = lo + edge;
-            } else if hi - x[a] < self.thickness {
+            } else if high && hi - x[a] < self.thickness {
                 x[a] = hi - edge;
             }
         }

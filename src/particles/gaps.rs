@@ -72,6 +72,7 @@ pub fn closest_approach(grid: &Grid, particles: &[Particle]) -> Option<Approach>
             for (side, gap) in [p.position[a] - lo, hi - p.position[a]]
                 .into_iter()
                 .enumerate()
+                .filter(|&(side, _)| grid.boundaries[a][side].is_solid())
             {
                 let between = Between::Boundary {
                     particle: i,

@@ -25,5 +25,5 @@ pub use multigrid::{
     symmetric_cycles_from_zero, symmetric_cycles_from_zero_near, Multigrid, MultigridOperator,
     MultigridSettings, SolveStats, SweepOrder, Window,
 };
-pub use stencil::{dirichlet_wall_source, AxisBc, StencilOperator};
+pub use stencil::{dirichlet_wall_slope, dirichlet_wall_source, AxisBc, StencilOperator};
 pub use transfer::AxisTransfer;

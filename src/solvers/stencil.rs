@@ -43,6 +43,13 @@ pub fn dirichlet_wall_source(axis: &AxisCoordinates, side: usize) -> f64 {
     a
 }
 
+/// $(B, C)$ of the closure next to the Dirichlet face on `side` (module doc): the slope of the
+/// parabola at the face, along the inward normal, is $-A x_w + B x_1 - C x_2$.
+pub fn dirichlet_wall_slope(axis: &AxisCoordinates, side: usize) -> (f64, f64) {
+    let (xi1, xi2) = axis.centre_distances_from_end(side);
+    (xi2 / (xi1 * (xi2 - xi1)), xi1 / (xi2 * (xi2 - xi1)))
+}
+
 /// $(A, B, C)/w_1$ of the no-slip closure next to the wall on `side` (module doc), with
 /// $1/(w_1 s_1)$ folded into $B$ and $C$: the source factor, minus the diagonal, and the inner
 /// neighbour's coefficient.

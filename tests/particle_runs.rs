@@ -216,6 +216,23 @@ fn the_bundled_held_sphere_example_is_the_coarse_clift_grace_weber_case() {
 }
 
 #[test]
+fn the_bundled_far_field_example_holds_its_sphere_at_re_20_in_the_stretched_core() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("sweeps/examples/held_sphere_far_field.toml");
+    let case = Case::load(&path).unwrap();
+    assert!(!case.grid.is_uniform());
+    let stream = case.grid.boundaries[0][0].velocity();
+    let p = &case.particles[0];
+    let reynolds = case.fluid.density * stream[0] * p.diameter
+        / case.fluid.rheology.constant_viscosity().unwrap();
+    assert!((reynolds - 20.0).abs() < 1e-9, "Re = {reynolds}");
+    assert!((p.diameter / case.grid.spacing[0] - 8.0).abs() < 1e-9);
+    for a in 0..3 {
+        assert!(case.grid.axes[a].max_ratio() <= 1.1 + 1e-12);
+    }
+}
+
+#[test]
 fn a_sphere_held_in_a_stream_feels_more_than_the_stokes_drag_along_it() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("stream.toml"), SMALL_STREAM).unwrap();

@@ -676,3 +676,20 @@ fn a_yield_stress_fluid_with_a_far_field_face_exits_2() {
         "boundary must have no free-stream or outflow face with a non-Newtonian [fluid.rheology]",
     );
 }
+
+#[test]
+fn a_uniform_periodic_axis_of_a_stretched_grid_keeps_the_power_of_two_rule() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = stretched_cavity()
+        .replacen("cells = [32, 32, 1]", "cells = [32, 32, 3]", 1)
+        .replacen("cells = [16, 16, 1]", "cells = [16, 16, 3]", 1)
+        .replacen("size = [0.4, 0.4, 0.025]", "size = [0.4, 0.4, 0.075]", 1)
+        .replacen("size = [1.0, 1.0, 0.025]", "size = [1.0, 1.0, 0.075]", 1);
+    rejected_with(
+        dir.path(),
+        "stretched_periodic_three",
+        &text,
+        "three periodic cells along the uniform z axis of a stretched grid",
+        "domain.cells[2] must be a power of two on a periodic axis",
+    );
+}

@@ -112,9 +112,6 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
         if !periodic && n < 2 {
             return Err(ck.invalid(&key, "be ≥ 2 between walls", n));
         }
-        if domain.core.is_none() {
-            multigrid_friendly(n as usize, periodic).map_err(|rule| ck.invalid(&key, &rule, n))?;
-        }
         cells[a] = n as usize;
     }
     if cells.iter().all(|&n| n == 1) {
@@ -126,6 +123,12 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
     }
     let periodic = std::array::from_fn(|a| boundaries[a][0] == Boundary::Periodic);
     let axes = super::stretching::axes(&ck, origin, size, cells, periodic, domain.core.as_ref())?;
+    // A uniform axis is halved whole by the multigrid; a stretched one is merged pair by pair.
+    for a in (0..3).filter(|&a| axes[a].uniform) {
+        let n = cells[a];
+        multigrid_friendly(n, periodic[a])
+            .map_err(|rule| ck.invalid(&format!("domain.cells[{a}]"), &rule, n))?;
+    }
     let grid = Grid::from_axes(axes, boundaries);
     let spacing = grid.spacing;
     let active: Vec<f64> = (0..3)

@@ -15,8 +15,10 @@
 //! cell, the fluxes of advection and diffusion) is then centred in the mapping's coordinate, and
 //! second order in its spacing; with the centre at the cell's midpoint instead, the gradient and
 //! the control volumes of the face velocities are off-centre by $(w_{f+1} - w_f)/4$, an error of
-//! order $(r - 1) h$ (on the Taylor–Green vortex at $r = 1.1$, five times the uniform grid's at
-//! the core's spacing).
+//! order $(r - 1) h$. (On the Taylor–Green vortex at $r = 1.1$ the half-integer centres lower the
+//! error only a little, from 4.9–6.1 to 4.8–5.4 times the uniform grid's at the core's spacing:
+//! most of it is the wider cells' own $w^2$ error and the mapping's kinks at the core's edges;
+//! docs/VALIDATION.md.)
 //!
 //! The distance between the centres across face $f$ is
 //! $s_f = (1 - \theta_f) w_f + \theta_{f+1} w_{f+1}$, the length of the control volume of a

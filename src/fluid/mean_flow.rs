@@ -37,7 +37,7 @@ impl MeanFlow {
         solid_motion: f64,
         dt: f64,
     ) -> f64 {
-        let volume = grid.cell_volume() * grid.cell_count() as f64;
+        let volume = grid.domain_volume();
         let target = (1.0 - solid / volume) * self.velocity[self.axis] + solid_motion / volume;
         let mean = super::mean_velocity(grid, velocity)[self.axis];
         let shift = target - mean;

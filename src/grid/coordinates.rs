@@ -195,11 +195,6 @@ impl AxisCoordinates {
         self.inverse_spans[f]
     }
 
-    /// All padded widths.
-    pub fn widths(&self) -> &[f64] {
-        &self.widths
-    }
-
     /// All padded spans.
     pub fn spans(&self) -> &[f64] {
         &self.spans

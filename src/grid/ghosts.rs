@@ -110,7 +110,7 @@ pub fn extrapolate_outflow(grid: &Grid, velocity: &mut [Field; 3]) {
 /// the ghost's centre $-\xi_1$, has the weights $2(\xi_1 + \xi_2)/\xi_2$,
 /// $-(\xi_1 + \xi_2)/(\xi_2 - \xi_1)$ and $2\xi_1^2/(\xi_2(\xi_2 - \xi_1))$; on a uniform axis
 /// $(8, -6, 1)/3$, kept in that form so that uniform grids are unchanged bit for bit.
-pub fn quadratic_ghost_weights(axis: &AxisCoordinates, side: usize) -> ([f64; 3], f64) {
+fn quadratic_ghost_weights(axis: &AxisCoordinates, side: usize) -> ([f64; 3], f64) {
     if axis.uniform {
         return ([8.0, -6.0, 1.0], 3.0);
     }

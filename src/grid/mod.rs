@@ -25,7 +25,7 @@ pub use coordinates::{geometric_ratio, geometric_widths, AxisCoordinates};
 pub use field::Field;
 pub use ghosts::{
     extrapolate_outflow, fill_strain_ghosts, fill_velocity_ghosts, fill_velocity_ghosts_with,
-    quadratic_ghost_weights, wrap_periodic, WallGhost,
+    wrap_periodic, WallGhost,
 };
 pub use staggering::{Centring, Layout};
 
@@ -113,9 +113,13 @@ impl Grid {
         self.spacing.iter().product()
     }
 
-    /// Volume of the cell at padded `(i, j, k)` [m³].
-    pub fn volume_of(&self, i: usize, j: usize, k: usize) -> f64 {
-        self.axes[0].width(i) * self.axes[1].width(j) * self.axes[2].width(k)
+    /// The domain's volume [m³] (on a uniform grid, the cell's times the cell count, as ever).
+    pub fn domain_volume(&self) -> f64 {
+        if self.is_uniform() {
+            self.cell_volume() * self.cell_count() as f64
+        } else {
+            (0..3).map(|a| self.length(a)).product()
+        }
     }
 
     /// Position along `axis` of the face (cell vertex) at padded index `i` [m].

@@ -236,11 +236,6 @@ impl StencilOperator {
         operator
     }
 
-    /// The coefficient of the identity.
-    pub fn sigma(&self) -> f64 {
-        self.sigma
-    }
-
     /// Sets the coefficient of the identity (and the inverse diagonals that depend on it).
     pub fn set_sigma(&mut self, sigma: f64) {
         self.sigma = sigma;

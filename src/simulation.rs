@@ -30,7 +30,7 @@
 
 use crate::config::Case;
 use crate::dem::{ContactState, Dem, Lubricant, Lubrication, Overlap, DEFAULT_ROUGHNESS};
-use crate::fluid::{Both, FluidSolver, FluidState, MeanFlow, StepStats, UniformStream};
+use crate::fluid::{Both, FluidSolver, FluidState, MeanFlow, StepLimit, StepStats, UniformStream};
 use crate::grid::{Field, Grid};
 use crate::ibm::{ForcingState, ForcingStats, ImmersedSpheres};
 use crate::particles::{advance, HydrodynamicLoad, Motion, Particle};
@@ -87,8 +87,8 @@ pub struct CoupledStats {
 }
 
 impl Simulation {
-    /// The case's fluid at rest (in hydrostatic balance), or moving as its `[stream]`, with its
-    /// spheres.
+    /// The case's fluid at rest (in hydrostatic balance), or moving as its `[stream]`, its
+    /// `[flow]` or its free stream, with its spheres.
     pub fn new(case: &Case) -> Self {
         let solver = FluidSolver::new(case.grid.clone(), case.fluid, case.solver);
         let mut state = FluidState::hydrostatic(&case.grid, &case.fluid);
@@ -99,6 +99,13 @@ impl Simulation {
         if let Some(flow) = &case.flow {
             flow.fill(&mut state.velocity);
             flow.fill(&mut state.previous_velocity);
+        }
+        // An external flow starts as its free stream: the sphere is started impulsively.
+        if let Some(stream) = case.grid.free_stream() {
+            for (c, &u) in stream.iter().enumerate() {
+                state.velocity[c].fill(u);
+                state.previous_velocity[c].fill(u);
+            }
         }
         let particles = case.particles.clone();
         let ibm = (!particles.is_empty()).then(|| {
@@ -204,7 +211,14 @@ impl Simulation {
     /// The CFL-limited step of the fluid, also bounded by the spheres' speeds and, for free
     /// spheres, by the acceleration of their buoyant weight (see the module doc).
     pub fn cfl_time_step(&self, cfl: f64, dt_max: Option<f64>) -> Option<f64> {
-        let fluid = self.solver.cfl_time_step(&self.state, cfl, dt_max);
+        self.time_step(cfl, StepLimit::Advective, dt_max)
+    }
+
+    /// The step of the fluid under `limit` (`fluid::time_step`), bounded as
+    /// [`Self::cfl_time_step`] is by the spheres: their markers cross at most `cfl` cells a
+    /// step whatever the limit.
+    pub fn time_step(&self, cfl: f64, limit: StepLimit, dt_max: Option<f64>) -> Option<f64> {
+        let fluid = self.solver.time_step(&self.state, cfl, limit, dt_max);
         let grid = self.grid();
         let h_min = grid.spacing.iter().cloned().fold(f64::INFINITY, f64::min);
         let fluid_density = self.solver.properties.density;

@@ -66,6 +66,16 @@ const CASES: &[(&str, (&str, &str), &str)] = &[
         "boundary.z_max must be periodic, since its opposite face boundary.z_min is",
     ),
     (
+        "an unknown step limit",
+        ("cfl = 0.5", "cfl = 0.5\nstep_limit = \"fast\""),
+        "time.step_limit must be \"cfl\" or \"stability\", got \"fast\"",
+    ),
+    (
+        "a step limit with a fixed step",
+        ("cfl = 0.5", "dt = 0.01\nstep_limit = \"stability\""),
+        "time.step_limit must be given only without a fixed time.dt",
+    ),
+    (
         "a velocity on an outflow face",
         (
             "x_max = \"wall\"",
@@ -674,6 +684,25 @@ fn a_yield_stress_fluid_with_a_far_field_face_exits_2() {
         &text,
         "a yield-stress fluid leaving through an outflow face",
         "boundary must have no free-stream or outflow face with a non-Newtonian [fluid.rheology]",
+    );
+}
+
+#[test]
+fn the_stability_step_limit_with_a_yield_stress_fluid_exits_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = SMALL_CAVITY
+        .replacen("cfl = 0.5", "cfl = 0.5\nstep_limit = \"stability\"", 1)
+        .replacen(
+            "viscosity = 0.01",
+            "[fluid.rheology]\nmodel = \"bingham\"\nyield_stress = 0.1\nplastic_viscosity = 0.01\nregularisation = \"papanastasiou\"\nexponent = 100.0",
+            1,
+        );
+    rejected_with(
+        dir.path(),
+        "yield_stability",
+        &text,
+        "the stability step limit with a yield-stress fluid",
+        "time.step_limit must be \"cfl\" with a non-Newtonian [fluid.rheology]",
     );
 }
 

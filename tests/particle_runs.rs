@@ -4,19 +4,9 @@
 //! a sphere leaving a wall.
 
 mod common;
-use common::{settle, CONTACTS, SMALL_SETTLING, SMALL_STREAM};
+use common::{read_csv, settle, CONTACTS, SMALL_SETTLING, SMALL_STREAM};
 use settle::config::Case;
 use settle::simulation::Simulation;
-
-fn read_csv(path: &std::path::Path) -> (Vec<String>, Vec<Vec<f64>>) {
-    let mut reader = csv::Reader::from_path(path).unwrap();
-    let header = reader.headers().unwrap().iter().map(String::from).collect();
-    let rows = reader
-        .records()
-        .map(|r| r.unwrap().iter().map(|v| v.parse().unwrap()).collect())
-        .collect();
-    (header, rows)
-}
 
 #[test]
 fn a_settling_run_writes_the_particle_series_and_its_spheres_in_the_resolved_case() {

@@ -25,6 +25,11 @@ fn towed(reynolds: f64) -> String {
     format!("kind = \"towed\"\n[towed]\nreynolds = {reynolds}\nlength = 8\nwidth = 4\n[output]\nseries_every = 10\n")
 }
 
+/// A Newtonian sphere held in an unbounded stream, its far field `far_field` diameters away.
+fn unbounded(reynolds: f64, far_field: f64) -> String {
+    format!("kind = \"towed\"\n[towed]\nreynolds = {reynolds}\nunbounded = true\nfar_field = {far_field}\n[output]\nseries_every = 10\n")
+}
+
 fn run_summary(dir: &Path, name: &str, text: &str, threads: &str) -> serde_json::Value {
     std::fs::write(dir.join(format!("{name}.toml")), text).unwrap();
     let out = settle(
@@ -56,6 +61,7 @@ fn a_dimensionless_case_is_written_back_in_full_and_reads_back_the_same() {
             "towed",
             towed(5.0).replace("[output]", "bingham = 2.0\nflow_index = 0.6\n[output]"),
         ),
+        ("unbounded", unbounded(1.0, 25.0)),
     ] {
         let case = Input::from_toml(&text, name).unwrap();
         let resolved = case.to_toml();
@@ -66,6 +72,20 @@ fn a_dimensionless_case_is_written_back_in_full_and_reads_back_the_same() {
         assert_eq!(Input::from_toml(&resolved, name).unwrap(), case, "{name}");
         std::fs::write(dir.path().join(format!("{name}.toml")), &resolved).unwrap();
     }
+    // The unbounded sphere: a 2 d core at 8 cells per diameter, 31 cells a side to 25 d at a ratio
+    // of at most 1.1, the stream in through five faces and out through the sixth, the sphere
+    // at the centre.
+    let Input::Coupled(case) = Input::from_toml(&unbounded(1.0, 25.0), "unbounded").unwrap() else {
+        panic!("a coupled case");
+    };
+    let (d, grid) = (case.particles[0].diameter, &case.grid);
+    assert_eq!(grid.cells, [16 + 2 * 31; 3]);
+    assert!((d / grid.spacing[0] - 8.0).abs() < 1e-12);
+    for a in 0..3 {
+        assert!((grid.length(a) / d - 50.0).abs() < 1e-9);
+        assert!((case.particles[0].position[a] / d - 25.0).abs() < 1e-12);
+    }
+    assert_eq!(case.grid.free_stream(), Some([0.1, 0.0, 0.0]));
     // The inputs come back as the groups they define.
     let Input::Coupled(case) = Input::from_toml(&column(10.0, 0.02), "column").unwrap() else {
         panic!("a coupled case");
@@ -132,6 +152,46 @@ fn kinds_refuse_what_they_cannot_run() {
             "a relaxation bound for a held sphere (withdrawn)",
             towed(1.0).replace("[output]", "steps_per_relaxation = 20\n[output]"),
             "towed.steps_per_relaxation is no longer an input: a held sphere's steady drag does not depend on the step",
+        ),
+        (
+            "an unbounded sphere given a box length",
+            unbounded(1.0, 25.0).replace("[output]", "length = 8\n[output]"),
+            "towed.length must be left out with unbounded = true",
+        ),
+        (
+            "a far field given to a periodic box",
+            towed(1.0).replace("[output]", "far_field = 50\n[output]"),
+            "towed.far_field must be given only with unbounded = true",
+        ),
+        (
+            "a far field inside the core",
+            unbounded(1.0, 0.8),
+            "towed.far_field must exceed half the core, 1 d",
+        ),
+        (
+            "a stretching ratio of 1",
+            unbounded(1.0, 25.0).replace("[output]", "max_ratio = 1.0\n[output]"),
+            "towed.max_ratio must be above 1 and at most 1.3",
+        ),
+        (
+            "a stretching ratio above the limit",
+            unbounded(1.0, 25.0).replace("[output]", "max_ratio = 1.5\n[output]"),
+            "towed.max_ratio must be above 1 and at most 1.3",
+        ),
+        (
+            "a core of a fractional cell count",
+            unbounded(1.0, 25.0).replace("[output]", "core = 2.05\n[output]"),
+            "towed.core × towed.cells_per_diameter must be a whole number",
+        ),
+        (
+            "a core smaller than the sphere's kernels",
+            unbounded(1.0, 25.0).replace("[output]", "core = 1.25\n[output]"),
+            "towed.core must be at least 1.5 d at 8 cells per diameter",
+        ),
+        (
+            "an unbounded yield-stress fluid (not yet)",
+            unbounded(1.0, 25.0).replace("[output]", "bingham = 1.0\n[output]"),
+            "towed.unbounded must be false with a yield stress",
         ),
         (
             "a landing for a column",

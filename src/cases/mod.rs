@@ -19,6 +19,7 @@ mod rules;
 mod settling_column;
 mod suspension;
 mod towed;
+mod unbounded;
 
 pub use rules::check;
 pub use settling_column::{mixture_body_force, SETTLING_TABLE};
@@ -236,20 +237,23 @@ fn non_negative(key: &str, value: f64, file: &str) -> Result<f64, CaseError> {
     }
 }
 
+/// The `[domain]` and `[boundary]` tables of a case.
+type DomainTables = [(&'static str, toml::Value); 2];
+
 /// The `[domain]` and `[boundary]` tables of a triply periodic box of `size` [m] and `cells`.
-fn periodic_box(size: [f64; 3], cells: [usize; 3]) -> [(&'static str, toml::Value); 2] {
+fn periodic_box(size: [f64; 3], cells: [usize; 3]) -> DomainTables {
     bounded_box(size, cells, "periodic")
 }
 
 /// The `[domain]` and `[boundary]` tables of a closed box of `size` [m] and `cells`, a wall at
 /// rest on every face.
-fn walled_box(size: [f64; 3], cells: [usize; 3]) -> [(&'static str, toml::Value); 2] {
+fn walled_box(size: [f64; 3], cells: [usize; 3]) -> DomainTables {
     bounded_box(size, cells, "wall")
 }
 
 /// The `[domain]` and `[boundary]` tables of a box of `size` [m] and `cells` with `face` on
 /// every face.
-fn bounded_box(size: [f64; 3], cells: [usize; 3], face: &str) -> [(&'static str, toml::Value); 2] {
+fn bounded_box(size: [f64; 3], cells: [usize; 3], face: &str) -> DomainTables {
     let faces = ["x_min", "x_max", "y_min", "y_max", "z_min", "z_max"];
     let boundary = faces
         .iter()

@@ -51,10 +51,10 @@ pub fn check(kind: Kind, case: &Case, file: &str) -> Result<(), CaseError> {
     let faces = case.grid.boundaries.iter().flatten();
     match kind {
         Kind::Towed => {
-            if case.flow.is_none() {
+            if case.stream_velocity().is_none() {
                 return Err(fail(
                     "flow",
-                    kind_rule("be given (the mean flow past the held sphere)"),
+                    kind_rule("be given (the mean flow past the held sphere), or free-stream faces of one velocity"),
                     "none".into(),
                 ));
             }

@@ -15,11 +15,23 @@
 //! `ibm::forcing::consistent`, and the mean flow is driven inside the step): at Re 1 it is within
 //! 0.04 % at νΔt/h² = 2.4 of its value at 0.27 (docs/VALIDATION.md), so nothing bounds the step
 //! by a relaxation time.
+//!
+//! With `unbounded = true` the sphere is held instead in an unbounded stream
+//! (`cases::unbounded`): a uniform core of `core` diameters (default 2) at `cells_per_diameter`,
+//! stretched (ratio ≤ `max_ratio`, default 1.1) to free-stream faces upstream and along the sides
+//! and an outflow face downstream, all `far_field` diameters (default 25) from the sphere; the
+//! fluid starts as the free stream, nothing drives it but the faces, and the drag is the
+//! hydrodynamic force, $F = \mathbf F_h\cdot\hat{\mathbf x}$. It runs in CFL steps, as the box
+//! does: the stability step limit (`time.step_limit`) is many CFL steps long where inertia is
+//! weak, but a held sphere's drag then creeps to its steady value over hundreds of steps
+//! (docs/VALIDATION.md), so it is not the kind's. Newtonian fluids only, for now (the far-field
+//! faces and the stretched grid are).
 
 use super::regularisation::{Fluid, RegularisationInputs};
+use super::unbounded::Unbounded;
 use super::{
-    axis_cells, float3, non_negative, periodic_box, positive, positive_or, read_inputs, resolution,
-    sphere, table,
+    axis_cells, float3, invalid, non_negative, periodic_box, positive, positive_or, read_inputs,
+    resolution, sphere, table,
 };
 use super::{DEFAULT_DIAMETER, DEFAULT_FLUID_DENSITY};
 use crate::config::CaseError;
@@ -44,6 +56,11 @@ struct Inputs {
     diameter: Option<f64>,
     fluid_density: Option<f64>,
     speed: Option<f64>,
+    #[serde(default)]
+    unbounded: bool,
+    far_field: Option<f64>,
+    core: Option<f64>,
+    max_ratio: Option<f64>,
     #[serde(flatten)]
     regularisation: RegularisationInputs,
 }
@@ -76,8 +93,6 @@ pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseErr
     let bi = non_negative(&key("bingham"), inputs.bingham, file)?;
     let n = positive_or(TOWED_TABLE, "flow_index", inputs.flow_index, 1.0, file)?;
     let per_d = resolution(inputs.cells_per_diameter, TOWED_TABLE, file)?;
-    let length = positive_or(TOWED_TABLE, "length", inputs.length, DEFAULT_LENGTH, file)?;
-    let width = positive_or(TOWED_TABLE, "width", inputs.width, DEFAULT_WIDTH, file)?;
     let duration = positive_or(
         TOWED_TABLE,
         "duration",
@@ -100,16 +115,6 @@ pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseErr
         file,
     )?;
     let u = positive_or(TOWED_TABLE, "speed", inputs.speed, 0.1, file)?;
-    let cells_per_diameter = key("cells_per_diameter");
-    let along = axis_cells(
-        &key("length"),
-        length,
-        per_d,
-        &cells_per_diameter,
-        true,
-        file,
-    )?;
-    let across = axis_cells(&key("width"), width, per_d, &cells_per_diameter, true, file)?;
 
     let consistency = rho_f * u.powf(2.0 - n) * d.powf(n) / reynolds;
     let fluid = Fluid {
@@ -120,13 +125,50 @@ pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseErr
         shear_rate: u / d,
     };
     let fluid_table = fluid.table(&inputs.regularisation, TOWED_TABLE, file)?;
+    let fluid = ("fluid", Value::Table(fluid_table));
+    if inputs.unbounded {
+        if bi > 0.0 || n != 1.0 {
+            return Err(invalid(
+                &key("unbounded"),
+                "be false with a yield stress or a flow index other than 1, for now (the far-field faces and stretched grids run Newtonian fluids only)",
+                format!("true with bingham = {bi}, flow_index = {n}"),
+                file,
+            ));
+        }
+        return unbounded(&inputs, per_d, duration, [d, rho_f, u], fluid, file);
+    }
+    let given = [
+        ("far_field", inputs.far_field.is_some()),
+        ("core", inputs.core.is_some()),
+        ("max_ratio", inputs.max_ratio.is_some()),
+    ];
+    if let Some((name, _)) = given.iter().find(|(_, given)| *given) {
+        return Err(invalid(
+            &key(name),
+            "be given only with unbounded = true",
+            "a value",
+            file,
+        ));
+    }
+    let length = positive_or(TOWED_TABLE, "length", inputs.length, DEFAULT_LENGTH, file)?;
+    let width = positive_or(TOWED_TABLE, "width", inputs.width, DEFAULT_WIDTH, file)?;
+    let cells_per_diameter = key("cells_per_diameter");
+    let along = axis_cells(
+        &key("length"),
+        length,
+        per_d,
+        &cells_per_diameter,
+        true,
+        file,
+    )?;
+    let across = axis_cells(&key("width"), width, per_d, &cells_per_diameter, true, file)?;
     let size = [length * d, width * d, width * d];
     let flow = table([("mean_velocity", float3([u, 0.0, 0.0]))]);
     let [domain, boundary] = periodic_box(size, [along, across, across]);
     Ok(table([
         domain,
         boundary,
-        ("fluid", Value::Table(fluid_table)),
+        fluid,
         ("flow", Value::Table(flow)),
         (
             "time",
@@ -136,5 +178,48 @@ pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseErr
             "particles",
             sphere(d, rho_f, size.map(|s| 0.5 * s), "fixed"),
         ),
+    ]))
+}
+
+/// The case keys of an unbounded towed sphere (see the module doc).
+fn unbounded(
+    inputs: &Inputs,
+    per_d: f64,
+    duration: f64,
+    [d, rho_f, u]: [f64; 3],
+    fluid: (&'static str, Value),
+    file: &str,
+) -> Result<toml::Table, CaseError> {
+    let key = |name: &str| format!("{TOWED_TABLE}.{name}");
+    for (name, given) in [
+        ("length", inputs.length.is_some()),
+        ("width", inputs.width.is_some()),
+    ] {
+        if given {
+            return Err(invalid(
+                &key(name),
+                "be left out with unbounded = true (far_field and core set the domain)",
+                "a value",
+                file,
+            ));
+        }
+    }
+    let far = Unbounded::new(
+        inputs.far_field,
+        inputs.core,
+        inputs.max_ratio,
+        TOWED_TABLE,
+        file,
+    )?;
+    let (tables, centre) =
+        far.domain(d, per_d, u, &key("cells_per_diameter"), &key("core"), file)?;
+    let [domain, boundary] = tables;
+    let time = table([("end_time", Value::Float(duration * d / u))]);
+    Ok(table([
+        domain,
+        boundary,
+        fluid,
+        ("time", Value::Table(time)),
+        ("particles", sphere(d, rho_f, centre, "fixed")),
     ]))
 }

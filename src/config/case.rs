@@ -2,6 +2,7 @@
 
 use super::contacts::ContactSetup;
 use super::raw::*;
+use super::validate::{STEP_LIMIT_CFL, STEP_LIMIT_STABILITY};
 use crate::cases::Kind;
 use crate::fluid::{FluidProperties, MeanFlow, SolverSettings, UniformStream};
 use crate::grid::{Boundary, Grid};
@@ -76,6 +77,21 @@ pub enum StepControl {
     Fixed(f64),
     /// From the advective CFL number, optionally capped [s].
     Cfl { cfl: f64, dt_max: Option<f64> },
+    /// The largest step the scheme's linear stability allows (`fluid::time_step`): the CFL step
+    /// or, where the viscosity allows a longer one, that; optionally capped [s].
+    Stability { cfl: f64, dt_max: Option<f64> },
+}
+
+impl StepControl {
+    /// The CFL number and cap of a step that the flow bounds.
+    pub fn cfl(&self) -> Option<(f64, Option<f64>)> {
+        match *self {
+            StepControl::Fixed(_) => None,
+            StepControl::Cfl { cfl, dt_max } | StepControl::Stability { cfl, dt_max } => {
+                Some((cfl, dt_max))
+            }
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -136,6 +152,14 @@ fn boundary_value(boundary: &Boundary) -> toml::Value {
 }
 
 impl Case {
+    /// The stream past a held sphere [m/s]: the `[flow]` mean velocity through a periodic box, or
+    /// the free stream of an unbounded domain.
+    pub fn stream_velocity(&self) -> Option<[f64; 3]> {
+        self.flow
+            .map(|flow| flow.velocity)
+            .or_else(|| self.grid.free_stream())
+    }
+
     /// The raw form with every key present (for writing the resolved case).
     pub(super) fn to_raw(&self) -> RawCase {
         let g = &self.grid;
@@ -143,9 +167,12 @@ impl Case {
             StopControl::EndTime(t) => (Some(t), None),
             StopControl::Steps(n) => (None, Some(n as i64)),
         };
-        let (dt, cfl, dt_max) = match self.time.step {
-            StepControl::Fixed(dt) => (Some(dt), None, None),
-            StepControl::Cfl { cfl, dt_max } => (None, Some(cfl), dt_max),
+        let (dt, cfl, dt_max, step_limit) = match self.time.step {
+            StepControl::Fixed(dt) => (Some(dt), None, None, None),
+            StepControl::Cfl { cfl, dt_max } => (None, Some(cfl), dt_max, Some(STEP_LIMIT_CFL)),
+            StepControl::Stability { cfl, dt_max } => {
+                (None, Some(cfl), dt_max, Some(STEP_LIMIT_STABILITY))
+            }
         };
         RawCase {
             kind: self.kind.map(|k| k.name().to_string()),
@@ -179,6 +206,7 @@ impl Case {
                 dt,
                 cfl,
                 dt_max,
+                step_limit: step_limit.map(String::from),
                 steady_tolerance: self.time.steady_tolerance,
             }),
             solver: Some(RawSolver {

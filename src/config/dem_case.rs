@@ -100,7 +100,7 @@ pub(super) fn validate_dem(raw: &RawCase, file: &str) -> Result<DemCase, CaseErr
             {
                 None
             }
-            StepControl::Cfl { .. } => return Err(ck.invalid(
+            StepControl::Cfl { .. } | StepControl::Stability { .. } => return Err(ck.invalid(
                 "time.cfl",
                 "be left out of a DEM-only case (the step is the contact step, or a fixed time.dt)",
                 "a CFL number or dt_max",

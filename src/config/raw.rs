@@ -122,6 +122,7 @@ pub struct RawTime {
     pub dt: Option<f64>,
     pub cfl: Option<f64>,
     pub dt_max: Option<f64>,
+    pub step_limit: Option<String>,
     pub steady_tolerance: Option<f64>,
 }
 

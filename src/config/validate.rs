@@ -11,6 +11,9 @@ use crate::rheology::Rheology;
 
 /// Default advective CFL number.
 pub const DEFAULT_CFL: f64 = 0.5;
+/// `time.step_limit`: the CFL step (the default), or the scheme's stability limit.
+pub const STEP_LIMIT_CFL: &str = "cfl";
+pub const STEP_LIMIT_STABILITY: &str = "stability";
 /// Default $\max|\nabla\cdot u|\,\Delta t$ after a projection.
 pub const DEFAULT_DIVERGENCE_TOLERANCE: f64 = 1e-9;
 /// Default relative residual of the viscous solve.
@@ -203,6 +206,14 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
     let body_force = ck.finite3("fluid.body_force", fluid.body_force.unwrap_or([0.0; 3]))?;
 
     let time = time_control(&ck, raw.time.as_ref())?;
+    if matches!(time.step, StepControl::Stability { .. }) && rheology.constant_viscosity().is_none()
+    {
+        return Err(ck.invalid(
+            "time.step_limit",
+            &format!("be \"{STEP_LIMIT_CFL}\" with a non-Newtonian [fluid.rheology]: the stability limit is derived for a constant viscosity, for now"),
+            format!("\"{STEP_LIMIT_STABILITY}\""),
+        ));
+    }
 
     let solver_raw = raw.solver.clone().unwrap_or_default();
     let solver = SolverSettings {
@@ -231,15 +242,15 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
     let output = output_control(&ck, raw.output.as_ref())?;
 
     let health_raw = raw.health.clone().unwrap_or_default();
-    let default_max_cfl = match time.step {
-        StepControl::Cfl { cfl, .. } => (2.0 * cfl).max(1.0),
-        StepControl::Fixed(_) => 1.0,
+    let default_max_cfl = match time.step.cfl() {
+        Some((cfl, _)) => (2.0 * cfl).max(1.0),
+        None => 1.0,
     };
     let max_cfl = ck.positive(
         "health.max_cfl",
         health_raw.max_cfl.unwrap_or(default_max_cfl),
     )?;
-    if let StepControl::Cfl { cfl, .. } = time.step {
+    if let Some((cfl, _)) = time.step.cfl() {
         if max_cfl <= cfl {
             return Err(ck.invalid(
                 "health.max_cfl",
@@ -283,7 +294,7 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
         .iter()
         .flatten()
         .any(|b| b.velocity().iter().any(|&v| v != 0.0));
-    if let StepControl::Cfl { dt_max: None, .. } = time.step {
+    if let Some((_, None)) = time.step.cfl() {
         if !moving_wall
             && stream.is_none()
             && flow.is_none()
@@ -497,6 +508,13 @@ pub(super) fn time_control(ck: &Checker, raw: Option<&RawTime>) -> Result<TimeCo
             ))
         }
         (Some(dt), None) => {
+            if let Some(limit) = &raw.step_limit {
+                return Err(ck.invalid(
+                    "time.step_limit",
+                    "be given only without a fixed time.dt",
+                    limit,
+                ));
+            }
             if let Some(dt_max) = raw.dt_max {
                 return Err(ck.invalid(
                     "time.dt_max",
@@ -515,7 +533,17 @@ pub(super) fn time_control(ck: &Checker, raw: Option<&RawTime>) -> Result<TimeCo
                 .dt_max
                 .map(|d| ck.positive("time.dt_max", d))
                 .transpose()?;
-            StepControl::Cfl { cfl, dt_max }
+            match raw.step_limit.as_deref().unwrap_or(STEP_LIMIT_CFL) {
+                STEP_LIMIT_CFL => StepControl::Cfl { cfl, dt_max },
+                STEP_LIMIT_STABILITY => StepControl::Stability { cfl, dt_max },
+                other => {
+                    return Err(ck.invalid(
+                        "time.step_limit",
+                        &format!("be \"{STEP_LIMIT_CFL}\" or \"{STEP_LIMIT_STABILITY}\""),
+                        format!("\"{other}\""),
+                    ))
+                }
+            }
         }
     };
     let steady_tolerance = raw

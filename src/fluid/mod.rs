@@ -34,6 +34,8 @@ pub use step::{
     Bdf2, FluidProperties, FluidSolver, FluidState, PhaseSeconds, SolverSettings, StepStats,
 };
 pub use strain_rate::{centre_box, edge_axes, edge_box, edge_layout, StaggeredScalar, StrainRate};
-pub use timestep::cfl_time_step;
+pub use timestep::{
+    cfl_time_step, stability_number, time_step, StepLimit, STABILITY_NUMBER, STABILITY_NUMBER_BOUND,
+};
 pub use viscous::Viscous;
 pub use yield_diagnostics::{YieldDiagnostics, YieldSummary};

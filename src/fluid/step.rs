@@ -19,8 +19,8 @@
 //! (growth $1 + O(C^4)$ per step), so high cell-Reynolds flows want $C \lesssim 0.5$.
 
 use super::{
-    advection, cfl_time_step, CoupledViscous, ImmersedForcing, NoForcing, Projection, Viscous,
-    ViscousResponse,
+    advection, time_step, CoupledViscous, ImmersedForcing, NoForcing, Projection, StepLimit,
+    Viscous, ViscousResponse,
 };
 use crate::grid::{extrapolate_outflow, fill_velocity_ghosts, wrap_periodic, Field, Grid};
 use crate::parallel::{for_each_row, SharedMut};
@@ -261,10 +261,22 @@ impl FluidSolver {
     /// The CFL-limited step for `state` (see [`cfl_time_step`]), with this solver's body force;
     /// `None` when nothing bounds it.
     pub fn cfl_time_step(&self, state: &FluidState, cfl: f64, dt_max: Option<f64>) -> Option<f64> {
-        cfl_time_step(
+        self.time_step(state, cfl, StepLimit::Advective, dt_max)
+    }
+
+    /// The step for `state` under `limit` (see [`time_step`]), with this solver's body force.
+    pub fn time_step(
+        &self,
+        state: &FluidState,
+        cfl: f64,
+        limit: StepLimit,
+        dt_max: Option<f64>,
+    ) -> Option<f64> {
+        time_step(
             &self.grid,
             &state.velocity,
             cfl,
+            limit,
             self.properties.acceleration,
             state.previous_dt,
             dt_max,

@@ -103,6 +103,17 @@ impl Grid {
         self.boundaries[axis][0].kind() == BoundaryKind::Periodic
     }
 
+    /// The velocity of the free stream [m/s]: that of the free-stream faces when there are some
+    /// and they all give the same one.
+    pub fn free_stream(&self) -> Option<[f64; 3]> {
+        let mut streams = self.boundaries.iter().flatten().filter_map(|b| match b {
+            Boundary::FreeStream { velocity } => Some(*velocity),
+            _ => None,
+        });
+        let first = streams.next()?;
+        streams.all(|v| v == first).then_some(first)
+    }
+
     /// Whether every axis is uniform.
     pub fn is_uniform(&self) -> bool {
         self.axes.iter().all(|a| a.uniform)

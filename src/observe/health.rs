@@ -1,10 +1,13 @@
 //! The health check, run every `health.every` steps: a state is healthy when every velocity is
-//! finite, $\Delta t \sum_d \max|u_d|/h_d \le C_\text{max}$,
+//! finite, $\Delta t \sum_d \max|u_d|/h_d \le C_\text{max}$ (or, under the stability step
+//! limit, $\Delta t\,|\mathbf U|^2/\nu \le \kappa_\text{max}$, `fluid::time_step`),
 //! $\max|\nabla\cdot u|\,\Delta t \le \epsilon_\text{max}$, and the step has not collapsed to
 //! below [`MIN_STEP_RATIO`] of the longest so far (a CFL step shrinking without end is a blow-up
 //! that the CFL number itself never shows). A failure names the first rule broken.
 
-use crate::fluid::{cfl_number, max_divergence};
+use crate::fluid::{
+    cfl_number, max_divergence, stability_number, StepLimit, STABILITY_NUMBER_BOUND,
+};
 use crate::grid::{Field, Grid};
 
 /// A step shorter than this share of the longest step so far has collapsed.
@@ -15,6 +18,9 @@ pub const MIN_STEP_RATIO: f64 = 1e-6;
 pub struct HealthLimits {
     pub max_cfl: f64,
     pub max_divergence: f64,
+    /// What bounds the step: under `Stability`, a CFL number above `max_cfl` is healthy while
+    /// the stability number is within its bound.
+    pub step_limit: StepLimit,
 }
 
 /// Why a state is not healthy.
@@ -24,6 +30,8 @@ pub enum HealthFailure {
     NotFinite,
     #[error("CFL number {cfl:.3} exceeds health.max_cfl = {limit}")]
     Cfl { cfl: f64, limit: f64 },
+    #[error("CFL number {cfl:.3} and stability number Δt|U|²/ν = {number:.3} exceed health.max_cfl and the stability bound {STABILITY_NUMBER_BOUND}")]
+    Stability { cfl: f64, number: f64 },
     #[error("max|div u| dt = {value:.3e} exceeds health.max_divergence = {limit:e}")]
     Divergence { value: f64, limit: f64 },
     #[error("the time step collapsed to {dt:.3e} s, below {MIN_STEP_RATIO:e} of the longest so far ({longest:.3e} s): the velocity is growing without bound")]
@@ -42,10 +50,22 @@ pub fn check_health(
         return Err(HealthFailure::NotFinite);
     }
     if cfl > limits.max_cfl {
-        return Err(HealthFailure::Cfl {
-            cfl,
-            limit: limits.max_cfl,
-        });
+        match limits.step_limit {
+            StepLimit::Advective => {
+                return Err(HealthFailure::Cfl {
+                    cfl,
+                    limit: limits.max_cfl,
+                })
+            }
+            StepLimit::Stability {
+                kinematic_viscosity,
+            } => {
+                let number = stability_number(grid, velocity, dt, kinematic_viscosity);
+                if number > STABILITY_NUMBER_BOUND {
+                    return Err(HealthFailure::Stability { cfl, number });
+                }
+            }
+        }
     }
     let divergence = max_divergence(grid, velocity) * dt;
     if !divergence.is_finite() {

@@ -29,7 +29,9 @@ pub use terminal::{Monitor, Terminal, TerminalStatus};
 
 use crate::config::{Case, CaseError, StepControl, StopControl};
 use crate::dem::Overlap;
-use crate::fluid::{cfl_number, kinetic_energy, max_divergence, StepStats, YieldDiagnostics};
+use crate::fluid::{
+    cfl_number, kinetic_energy, max_divergence, StepLimit, StepStats, YieldDiagnostics,
+};
 use crate::grid::Field;
 use crate::io::{write_atomic, ParticleRow, SeriesRow};
 use crate::observe::{check_health, check_step, yielded_envelope, HealthFailure, HealthLimits};
@@ -250,9 +252,21 @@ pub fn run_case(
     if !options.resume {
         snapshot(&mut run.snapshots, &sim)?;
     }
+    let step_limit = match case.time.step {
+        StepControl::Stability { .. } => StepLimit::Stability {
+            kinematic_viscosity: case
+                .fluid
+                .rheology
+                .constant_viscosity()
+                .expect("the stability limit is validated for Newtonian fluids")
+                / case.fluid.density,
+        },
+        _ => StepLimit::Advective,
+    };
     let limits = HealthLimits {
         max_cfl: case.health.max_cfl,
         max_divergence: case.health.max_divergence,
+        step_limit,
     };
     // A checkpoint is taken at a health-checked step, so the resumed state is healthy.
     let mut last_good = LastGood {
@@ -281,8 +295,8 @@ pub fn run_case(
         }
         let mut dt = match case.time.step {
             StepControl::Fixed(dt) => dt,
-            StepControl::Cfl { cfl, dt_max } => {
-                sim.cfl_time_step(cfl, dt_max)
+            StepControl::Cfl { cfl, dt_max } | StepControl::Stability { cfl, dt_max } => {
+                sim.time_step(cfl, step_limit, dt_max)
                     .ok_or_else(|| CaseError::Invalid {
                         file: case_path.display().to_string(),
                         key: "time.cfl".into(),

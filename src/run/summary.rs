@@ -50,9 +50,9 @@ pub fn summarise(
         volume_fraction: (periodic && first.is_some()).then_some(solid / volume),
         cells_per_diameter: first.map(|p| p.diameter / case.grid.spacing[0]),
         towing_speed: case
-            .flow
+            .stream_velocity()
             .filter(|_| case.kind == Some(Kind::Towed))
-            .map(|f| Vector3::from(f.velocity).norm()),
+            .map(|u| Vector3::from(u).norm()),
     };
     let diameter = first.map_or(f64::NAN, |p| p.diameter);
     let mut groups = SummaryGroups::default();

@@ -10,7 +10,9 @@
 //!   its end time and reports the peak settling velocity.
 //! - `towed`: the drag $F = \mathbf F_h\cdot\hat{\mathbf U} - \rho_f V_p a$ (the hydrodynamic
 //!   force less the buoyancy of the mean pressure gradient $\rho_f a$ that drives the flow); the
-//!   run stops when $F$ is steady over `window` times $d/U$.
+//!   run stops when $F$ is steady over `window` times $d/U$ (and at least
+//!   `observe::MIN_WINDOW_SAMPLES` steps). The stream is the `[flow]` mean velocity through a
+//!   periodic box, or the free stream of an unbounded domain (no pressure gradient drives it).
 //! - `suspension`: the hindered settling velocity, the spheres' volume-weighted mean velocity
 //!   in the zero-volume-flux frame (Richardson & Zaki's $U$), $U = \sum_p V_p U_p/\sum_p V_p -
 //!   \bar u = (1 - \phi)(\langle U_p\rangle - \bar u_f)$ along $\hat{\mathbf g}$, with $\bar u$ the
@@ -97,8 +99,8 @@ impl Monitor {
     pub fn new(case: &Case, kind: Kind) -> Self {
         // The direction of the motion: the flow past a towed sphere, else that of the buoyant
         // weight (down for a heavy sphere, up for a light one).
-        let direction = match (&case.flow, kind) {
-            (Some(flow), Kind::Towed) => Vector3::from(flow.velocity).normalize(),
+        let direction = match (case.stream_velocity(), kind) {
+            (Some(stream), Kind::Towed) => Vector3::from(stream).normalize(),
             _ => {
                 let heavy = case.particles[0].density > case.fluid.density;
                 let down = Vector3::from(case.gravity).normalize();
@@ -167,11 +169,14 @@ impl Monitor {
         self.last_time = time;
         let (value, window) = match self.kind {
             Kind::Towed => {
-                let flow = case.flow.expect("a towed case has a mean flow");
-                let speed = Vector3::from(flow.velocity).norm();
+                let stream = case.stream_velocity().expect("a towed case has a stream");
+                let speed = Vector3::from(stream).norm();
                 let pressure_gradient = case.fluid.density * p.volume() * sim.driving_acceleration;
                 let drag = sim.loads[0].force.dot(&self.direction) - pressure_gradient;
-                (drag, case.terminal.window * p.diameter / speed)
+                // A step the stability limit sets may be long against d/U (creeping flow), so
+                // the window also spans the fewest samples that judge it.
+                let window = case.terminal.window * p.diameter / speed;
+                (drag, window.max(MIN_WINDOW_SAMPLES as f64 * dt))
             }
             Kind::SettlingBox | Kind::SettlingColumn | Kind::Suspension => {
                 let u = match self.kind {
@@ -243,14 +248,14 @@ impl Monitor {
             |fluid_density: f64| (p.density - fluid_density).abs() * g * p.volume();
         match self.kind {
             Kind::Towed => {
-                let flow = case.flow.expect("a towed case has a mean flow");
+                let stream = case.stream_velocity().expect("a towed case has a stream");
                 Terminal {
                     status: if self.steady.is_some() {
                         TerminalStatus::Steady
                     } else {
                         TerminalStatus::Unsteady
                     },
-                    velocity: Vector3::from(flow.velocity).norm(),
+                    velocity: Vector3::from(stream).norm(),
                     drag: self.steady.unwrap_or(self.last),
                     stderr: None,
                 }

@@ -8,6 +8,7 @@ mod held_sphere;
 mod multigrid;
 mod settling;
 mod taylor_green;
+mod unbounded_sphere;
 mod wall_rebound;
 mod yield_stress;
 mod zick_homsy;
@@ -31,6 +32,10 @@ pub use settling::{
 };
 pub use taylor_green::{
     taylor_green_spatial_order, taylor_green_stretched_order, taylor_green_temporal_order,
+};
+pub use unbounded_sphere::{
+    clift_grace_weber_unbounded, observed_order, oseen_unbounded_re01, unbounded_sphere_resolution,
+    UnboundedDrag, UnboundedSphere,
 };
 pub use wall_rebound::{
     gondret, gondret_case, gondret_rebound, gondret_st_100_rebound, gondret_st_150_rebound,
@@ -332,6 +337,24 @@ pub fn registry() -> Vec<Case> {
             quick: false,
             summary: "held sphere, Re 20 and 100, d/h = 8: C_d against the box width, length, inflow (≤ 1 %)",
             run: held_sphere_box_size,
+        },
+        Case {
+            name: "oseen_unbounded_re01",
+            quick: false,
+            summary: "creeping sphere towed at Re 0.1 in an unbounded stream (d/h 16, far field 25, 50, 100 d): X = F/(3πμdU) at 100 d within 1 % of Oseen's 1 + 3Re/16",
+            run: oseen_unbounded_re01,
+        },
+        Case {
+            name: "clift_grace_weber_unbounded",
+            quick: false,
+            summary: "C_d of a sphere held in an unbounded stream at Re 1, 10, 20, 100 (d/h 16, far field 25 d) within 1.5 % of Clift–Grace–Weber",
+            run: clift_grace_weber_unbounded,
+        },
+        Case {
+            name: "unbounded_sphere_resolution",
+            quick: false,
+            summary: "C_d of the unbounded sphere at Re 20 on d/h = 12, 16, 24: observed order (≥ 1)",
+            run: unbounded_sphere_resolution,
         },
         Case {
             name: "shear_sphere_rotation",

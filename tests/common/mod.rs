@@ -30,6 +30,17 @@ pub fn settle(args: &[&str], dir: &Path) -> Output {
         .expect("the settle binary runs")
 }
 
+/// The header and the numeric rows of a CSV file.
+pub fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let mut reader = csv::Reader::from_path(path).unwrap();
+    let header = reader.headers().unwrap().iter().map(String::from).collect();
+    let rows = reader
+        .records()
+        .map(|r| r.unwrap().iter().map(|v| v.parse().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
 /// A small valid case: 2-D lid-driven cavity, 16², a few steps.
 pub const SMALL_CAVITY: &str = r#"
 [domain]

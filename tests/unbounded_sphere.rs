@@ -1,0 +1,89 @@
+//! The sphere held in an unbounded stream (issue 21): the `towed` kind with `unbounded = true`
+//! runs through `settle run` with its sphere held in the stream, and the stability step limit
+//! runs the same sphere stably at CFL numbers near a hundred.
+
+mod common;
+
+use common::{read_csv, settle};
+use std::f64::consts::PI;
+use std::path::Path;
+
+/// Re `reynolds` at 8 cells per diameter with the far field 4 d away (44³ cells), for
+/// `duration` d/U.
+fn unbounded(reynolds: f64, duration: f64) -> String {
+    format!("kind = \"towed\"\n[towed]\nreynolds = {reynolds}\nunbounded = true\nfar_field = 4\nduration = {duration}\n[output]\nseries_every = 1\n")
+}
+
+fn run(dir: &Path, name: &str, text: &str) {
+    std::fs::write(dir.join(format!("{name}.toml")), text).unwrap();
+    let out = settle(&["run", &format!("{name}.toml"), "--out", name], dir);
+    assert!(
+        out.status.success(),
+        "{name}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// The column of `name` in a CSV's header.
+fn column(header: &[String], name: &str) -> usize {
+    header.iter().position(|h| h == name).unwrap()
+}
+
+/// At Re 1 after 2 d/U from an impulsive start: the sphere stays where it is held, the stream
+/// pushes it along x with more than the Stokes drag 3πμdU (inertia, the start and the far field
+/// 4 d away all add to it), and nothing across it beyond the markers' asymmetry.
+#[test]
+fn an_unbounded_towed_sphere_is_held_in_the_stream_and_dragged_along_it() {
+    let dir = tempfile::tempdir().unwrap();
+    run(dir.path(), "held", &unbounded(1.0, 2.0));
+    let (header, rows) = read_csv(&dir.path().join("held/particles.csv"));
+    let last = rows.last().unwrap();
+    let x = column(&header, "x");
+    assert_eq!(&last[x..x + 3], &[0.04, 0.04, 0.04], "held at the centre");
+    let fx = column(&header, "fx");
+    let (d, u, mu) = (0.01, 0.1, 1000.0 * 0.1 * 0.01);
+    let stokes = 3.0 * PI * mu * d * u;
+    assert!(last[fx] > stokes, "F = {} N, Stokes {stokes} N", last[fx]);
+    assert!(
+        last[fx + 1].abs() < 1e-2 * last[fx] && last[fx + 2].abs() < 1e-2 * last[fx],
+        "lateral forces {} and {} N against {} N",
+        last[fx + 1],
+        last[fx + 2],
+        last[fx]
+    );
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("held/summary.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(summary["inputs"]["towing_speed"], 0.1);
+}
+
+/// Re 0.1: at the stability step limit, Δt = ν/|U|², the CFL number of each step is about
+/// ν/(Uh) = 80 (above 50 here, where the CFL step's is 0.5),
+/// and over 30 such steps the flow stays the disturbed stream of its first step: its kinetic
+/// energy within 1 % of that step's (an unstable mode would grow without bound; the wake's
+/// adjustment changes it by 0.15 % in a 12 d box).
+#[test]
+fn the_stability_step_limit_holds_a_sphere_in_a_creeping_stream_at_cfl_numbers_near_a_hundred() {
+    let dir = tempfile::tempdir().unwrap();
+    let resolved = settle::config::Input::from_toml(&unbounded(0.1, 40.0), "creeping")
+        .unwrap()
+        .to_toml();
+    let text = resolved
+        .replacen("end_time = 4.0\n", "steps = 30\n", 1)
+        .replacen("step_limit = \"cfl\"", "step_limit = \"stability\"", 1);
+    assert!(text.contains("steps = 30\n") && text.contains("step_limit = \"stability\""));
+    run(dir.path(), "creeping", &text);
+    let (header, rows) = read_csv(&dir.path().join("creeping/timeseries.csv"));
+    let (cfl, energy) = (column(&header, "cfl"), column(&header, "kinetic_energy"));
+    assert_eq!(rows.len(), 30);
+    let first = rows[0][energy];
+    for row in &rows {
+        assert!(row[cfl] > 50.0, "CFL number {}", row[cfl]);
+        assert!(
+            (row[energy] / first - 1.0).abs() < 0.01,
+            "kinetic energy {} J against the first step's {first} J",
+            row[energy]
+        );
+    }
+}

@@ -13,7 +13,7 @@
 use super::case::{raw_boundaries, raw_contacts, raw_materials, raw_particle, OutputControl};
 use super::contacts::ContactSetup;
 use super::raw::*;
-use super::validate::{boundaries, time_control, Checker};
+use super::validate::{boundaries, time_control, Checker, STEP_LIMIT_STABILITY};
 use super::{CaseError, StepControl, StopControl};
 use crate::grid::Grid;
 use crate::particles::Particle;
@@ -100,7 +100,12 @@ pub(super) fn validate_dem(raw: &RawCase, file: &str) -> Result<DemCase, CaseErr
             {
                 None
             }
-            StepControl::Cfl { .. } | StepControl::Stability { .. } => return Err(ck.invalid(
+            StepControl::Stability { .. } => return Err(ck.invalid(
+                "time.step_limit",
+                "be left out of a DEM-only case (the step is the contact step, or a fixed time.dt)",
+                format!("\"{STEP_LIMIT_STABILITY}\""),
+            )),
+            StepControl::Cfl { .. } => return Err(ck.invalid(
                 "time.cfl",
                 "be left out of a DEM-only case (the step is the contact step, or a fixed time.dt)",
                 "a CFL number or dt_max",

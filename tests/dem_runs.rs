@@ -126,6 +126,12 @@ const RULES: &[(&str, &str, &str, &str)] = &[
         "time.cfl must be left out of a DEM-only case",
     ),
     (
+        "the stability step limit",
+        "steps = 3000",
+        "steps = 3000\nstep_limit = \"stability\"",
+        "time.step_limit must be left out of a DEM-only case",
+    ),
+    (
         "a solver table",
         "[output]",
         "[solver]\nviscous_tolerance = 1e-8\n[output]",

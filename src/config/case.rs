@@ -4,7 +4,7 @@ use super::contacts::ContactSetup;
 use super::raw::*;
 use super::validate::{STEP_LIMIT_CFL, STEP_LIMIT_STABILITY};
 use crate::cases::Kind;
-use crate::fluid::{FluidProperties, MeanFlow, SolverSettings, UniformStream};
+use crate::fluid::{FluidProperties, MeanFlow, SolverSettings, StepLimit, UniformStream};
 use crate::grid::{Boundary, Grid};
 use crate::ibm::IbmSettings;
 use crate::particles::{Motion, Particle};
@@ -158,6 +158,22 @@ impl Case {
         self.flow
             .map(|flow| flow.velocity)
             .or_else(|| self.grid.free_stream())
+    }
+
+    /// What bounds a step the flow sets (`fluid::time_step`): the CFL number, or the scheme's
+    /// stability at the fluid's kinematic viscosity (validated Newtonian).
+    pub fn step_limit(&self) -> StepLimit {
+        match self.time.step {
+            StepControl::Stability { .. } => StepLimit::Stability {
+                kinematic_viscosity: self
+                    .fluid
+                    .rheology
+                    .constant_viscosity()
+                    .expect("the stability limit is validated for Newtonian fluids")
+                    / self.fluid.density,
+            },
+            _ => StepLimit::Advective,
+        }
     }
 
     /// The raw form with every key present (for writing the resolved case).

@@ -29,9 +29,7 @@ pub use terminal::{Monitor, Terminal, TerminalStatus};
 
 use crate::config::{Case, CaseError, StepControl, StopControl};
 use crate::dem::Overlap;
-use crate::fluid::{
-    cfl_number, kinetic_energy, max_divergence, StepLimit, StepStats, YieldDiagnostics,
-};
+use crate::fluid::{cfl_number, kinetic_energy, max_divergence, StepStats, YieldDiagnostics};
 use crate::grid::Field;
 use crate::io::{write_atomic, ParticleRow, SeriesRow};
 use crate::observe::{check_health, check_step, yielded_envelope, HealthFailure, HealthLimits};
@@ -252,17 +250,7 @@ pub fn run_case(
     if !options.resume {
         snapshot(&mut run.snapshots, &sim)?;
     }
-    let step_limit = match case.time.step {
-        StepControl::Stability { .. } => StepLimit::Stability {
-            kinematic_viscosity: case
-                .fluid
-                .rheology
-                .constant_viscosity()
-                .expect("the stability limit is validated for Newtonian fluids")
-                / case.fluid.density,
-        },
-        _ => StepLimit::Advective,
-    };
+    let step_limit = case.step_limit();
     let limits = HealthLimits {
         max_cfl: case.health.max_cfl,
         max_divergence: case.health.max_divergence,

@@ -14,7 +14,6 @@
 use super::{clift_grace_weber, Outcome};
 use crate::cases::Kind;
 use crate::config::{Case, Input, StepControl, StopControl};
-use crate::fluid::StepLimit;
 use crate::run::{Monitor, TerminalStatus};
 use crate::simulation::Simulation;
 use std::f64::consts::PI;
@@ -98,13 +97,7 @@ impl UnboundedSphere {
         let clock = Instant::now();
         let case = self.case();
         let (cfl, dt_max) = case.time.step.cfl().expect("a flow-bound step");
-        let nu = case.fluid.rheology.constant_viscosity().expect("Newtonian") / case.fluid.density;
-        let limit = match case.time.step {
-            StepControl::Stability { .. } => StepLimit::Stability {
-                kinematic_viscosity: nu,
-            },
-            _ => StepLimit::Advective,
-        };
+        let limit = case.step_limit();
         let mut sim = Simulation::new(&case);
         let mut monitor = Monitor::new(&case, Kind::Towed);
         let mut steady = false;
@@ -124,7 +117,7 @@ impl UnboundedSphere {
         }
         let terminal = monitor.terminal(&case);
         let p = &case.particles[0];
-        let mu = nu * case.fluid.density;
+        let mu = case.fluid.rheology.constant_viscosity().expect("Newtonian");
         let u = terminal.velocity;
         UnboundedDrag {
             drag: terminal.drag,

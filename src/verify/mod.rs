@@ -341,7 +341,7 @@ pub fn registry() -> Vec<Case> {
         Case {
             name: "oseen_unbounded_re01",
             quick: false,
-            summary: "creeping sphere towed at Re 0.1 in an unbounded stream (d/h 16, far field 25, 50, 100 d): X = F/(3πμdU) at 100 d within 1 % of Oseen's 1 + 3Re/16",
+            summary: "creeping sphere towed at Re 0.1 in an unbounded stream at the stability step limit (d/h 16, far field 25, 50, 100 d): X = F/(3πμdU) at 100 d within 1 % of Oseen's 1 + 3Re/16",
             run: oseen_unbounded_re01,
         },
         Case {

@@ -9,7 +9,7 @@
 
 mod common;
 
-use common::settle;
+use common::{settle, SMALL_SETTLING};
 use std::path::Path;
 use std::time::{Duration, Instant};
 
@@ -349,48 +349,30 @@ fn a_settling_column_paused_and_resumed_reaches_the_same_terminal_state() {
 }
 
 /// A sphere settling in water through the uniform core of a box stretched along x and y (5
-/// cells growing by about 1.06 on each side of a 24-cell core), 12 steps.
-const STRETCHED_SETTLING: &str = r#"
-[domain]
-size = [0.036, 0.036, 0.032]
-cells = [34, 34, 32]
-
-[domain.core]
-lower = [0.006, 0.006, 0.0]
-size = [0.024, 0.024, 0.032]
-cells = [24, 24, 32]
-
-[boundary]
-x_min = "wall"
-x_max = "wall"
-y_min = "wall"
-y_max = "wall"
-z_min = "wall"
-z_max = "wall"
-
-[fluid]
-density = 1000.0
-viscosity = 0.05
-gravity = [0.0, 0.0, -9.81]
-
-[time]
-steps = 12
-cfl = 0.5
-
-[output]
-series_every = 2
-fields_interval = 0.002
-
-[[particles]]
-diameter = 0.008
-density = 1500.0
-position = [0.018, 0.018, 0.02]
-"#;
+/// cells growing by about 1.06 on each side of a 24-cell core), 12 steps: the small settling
+/// box, widened and stretched.
+fn stretched_settling() -> String {
+    let text = SMALL_SETTLING
+        .replacen(
+            "size = [0.024, 0.024, 0.032]\ncells = [24, 24, 32]\n",
+            "size = [0.036, 0.036, 0.032]\ncells = [34, 34, 32]\n\n[domain.core]\nlower = [0.006, 0.006, 0.0]\nsize = [0.024, 0.024, 0.032]\ncells = [24, 24, 32]\n",
+            1,
+        )
+        .replacen("steps = 6\n", "steps = 12\n", 1)
+        .replacen("fields_interval = 0.01\n", "fields_interval = 0.002\n", 1)
+        .replacen("position = [0.012, 0.012, 0.02]", "position = [0.018, 0.018, 0.02]", 1);
+    assert!(
+        text.contains("[domain.core]")
+            && text.contains("steps = 12")
+            && text.contains("0.018, 0.018")
+    );
+    text
+}
 
 #[test]
 fn a_run_on_a_stretched_grid_paused_and_resumed_is_bit_for_bit_the_run_never_stopped() {
     let dir = tempfile::tempdir().unwrap();
-    std::fs::write(dir.path().join("stretched.toml"), STRETCHED_SETTLING).unwrap();
+    std::fs::write(dir.path().join("stretched.toml"), stretched_settling()).unwrap();
     let out = settle(&["run", "stretched.toml", "--out", "straight"], dir.path());
     assert_eq!(
         out.status.code(),

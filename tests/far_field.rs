@@ -16,13 +16,12 @@ fn stream_box(axes: [AxisCoordinates; 3]) -> Grid {
     )
 }
 
-/// The largest deviation from the uniform stream after `steps` steps started from it (the faces
-/// must keep it: no spurious shear at the free-stream faces, no pressure wave from the outflow
-/// face), and the largest divergence times Δt.
-fn deviation_from_the_stream(grid: Grid, steps: usize) -> (f64, f64) {
+/// A solver for a Newtonian fluid of unit density and kinematic viscosity `viscosity` on `grid`,
+/// with tight tolerances, and its fluid at rest.
+fn solver_at_rest(grid: &Grid, viscosity: f64) -> (FluidSolver, FluidState) {
     let props = FluidProperties {
         density: 1.0,
-        rheology: Rheology::Newtonian { viscosity: 0.01 },
+        rheology: Rheology::Newtonian { viscosity },
         acceleration: [0.0; 3],
     };
     let settings = SolverSettings {
@@ -31,8 +30,17 @@ fn deviation_from_the_stream(grid: Grid, steps: usize) -> (f64, f64) {
         max_cycles: 100,
         max_iterations: 200,
     };
-    let mut solver = FluidSolver::new(grid.clone(), props, settings);
-    let mut state = FluidState::at_rest(&grid);
+    (
+        FluidSolver::new(grid.clone(), props, settings),
+        FluidState::at_rest(grid),
+    )
+}
+
+/// The largest deviation from the uniform stream after `steps` steps started from it (the faces
+/// must keep it: no spurious shear at the free-stream faces, no pressure wave from the outflow
+/// face), and the largest divergence times Δt.
+fn deviation_from_the_stream(grid: Grid, steps: usize) -> (f64, f64) {
+    let (mut solver, mut state) = solver_at_rest(&grid, 0.01);
     state.velocity[0].fill(1.0);
     let dt = 0.25 * grid.spacing[0];
     let mut divergence = 0.0f64;
@@ -109,19 +117,7 @@ fn an_impulsively_started_stream_relaxes_to_the_uniform_stream() {
         AxisCoordinates::uniform(16, h, 0.0),
         AxisCoordinates::uniform(16, h, 0.0),
     ]);
-    let props = FluidProperties {
-        density: 1.0,
-        rheology: Rheology::Newtonian { viscosity: 0.1 },
-        acceleration: [0.0; 3],
-    };
-    let settings = SolverSettings {
-        divergence_tolerance: 1e-12,
-        viscous_tolerance: 1e-12,
-        max_cycles: 100,
-        max_iterations: 200,
-    };
-    let mut solver = FluidSolver::new(grid.clone(), props, settings);
-    let mut state = FluidState::at_rest(&grid);
+    let (mut solver, mut state) = solver_at_rest(&grid, 0.1);
     let dt = 0.25 * h;
     let mut history = Vec::new();
     for step in 1..=384 {

@@ -43,14 +43,8 @@ fn python(script: &str, args: &[&str]) {
     );
 }
 
-#[test]
-fn linear_field_round_trips_through_vtk() {
-    if !require_vtk() {
-        return;
-    }
-    let wall = Boundary::Wall { velocity: [0.0; 3] };
-    let grid = Grid::uniform([4, 3, 2], [0.5, 0.5, 0.5], [1.0, 2.0, 3.0], [[wall; 2]; 3]);
-    // u = x, v = 10 + y, w = 100 + z on the faces: cell averages are exact, ∇·u = 3.
+/// u = x, v = 10 + y, w = 100 + z at every face of `grid`, ghosts included.
+fn linear_velocity(grid: &Grid) -> [Field; 3] {
     let mut velocity: [Field; 3] = std::array::from_fn(|_| Field::zeros(grid.cells));
     for (c, field) in velocity.iter_mut().enumerate() {
         for k in 0..grid.cells[2] + 2 {
@@ -62,6 +56,18 @@ fn linear_field_round_trips_through_vtk() {
             }
         }
     }
+    velocity
+}
+
+#[test]
+fn linear_field_round_trips_through_vtk() {
+    if !require_vtk() {
+        return;
+    }
+    let wall = Boundary::Wall { velocity: [0.0; 3] };
+    let grid = Grid::uniform([4, 3, 2], [0.5, 0.5, 0.5], [1.0, 2.0, 3.0], [[wall; 2]; 3]);
+    // u = x, v = 10 + y, w = 100 + z on the faces: cell averages are exact, ∇·u = 3.
+    let velocity = linear_velocity(&grid);
     let mut pressure = Field::zeros(grid.cells);
     for k in 1..=2 {
         for j in 1..=3 {
@@ -94,17 +100,7 @@ fn stretched_coordinates_round_trip_through_vtk() {
         [[wall; 2]; 3],
     );
     // u = x, v = 10 + y, w = 100 + z on the faces: ∇·u = 3 on any grid.
-    let mut velocity: [Field; 3] = std::array::from_fn(|_| Field::zeros(grid.cells));
-    for (c, field) in velocity.iter_mut().enumerate() {
-        for k in 0..grid.cells[2] + 2 {
-            for j in 0..grid.cells[1] + 2 {
-                for i in 0..grid.cells[0] + 2 {
-                    let face = grid.face(c, [i, j, k][c]);
-                    field.set(i, j, k, [0.0, 10.0, 100.0][c] + face);
-                }
-            }
-        }
-    }
+    let velocity = linear_velocity(&grid);
     let pressure = Field::zeros(grid.cells);
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("stretched.vtr");

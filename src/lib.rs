@@ -15,6 +15,7 @@ pub mod io;
 pub mod observe;
 pub mod parallel;
 pub mod particles;
+pub mod plot;
 pub mod rheology;
 pub mod run;
 pub mod simulation;

@@ -4,6 +4,7 @@
 mod aggregate;
 mod bench;
 mod fit;
+mod plot;
 mod run;
 mod sweep;
 mod verify;
@@ -23,7 +24,7 @@ pub const EXIT_PAUSED: u8 = 3;
     name = "settle",
     version,
     about = "Fully-resolved simulations of particles settling in yield-stress fluids",
-    after_help = "Examples:\n  settle run sweeps/examples/cavity.toml --out runs/cavity\n  settle verify --quick\n  settle bench fluid --n 64 --steps 20\n  settle sweep run sweeps/examples/cavity_reynolds.toml\n  settle aggregate runs/cavity_reynolds -o data/cavity_reynolds.csv\n  settle fit --data data/hb_single.csv --model inertial-hb --compare\n\nExit status: 0 success, 1 failed run or verification, 2 bad input, 3 run paused."
+    after_help = "Examples:\n  settle run sweeps/examples/cavity.toml --out runs/cavity\n  settle verify --quick\n  settle bench fluid --n 64 --steps 20\n  settle sweep run sweeps/examples/cavity_reynolds.toml\n  settle aggregate runs/cavity_reynolds -o data/cavity_reynolds.csv\n  settle fit --data data/hb_single.csv --model inertial-hb --compare\n  settle plot yield runs/towed\n\nExit status: 0 success, 1 failed run or verification, 2 bad input, 3 run paused."
 )]
 pub struct Cli {
     #[command(subcommand)]
@@ -40,6 +41,8 @@ pub enum Command {
     Sweep(sweep::SweepCommand),
     Aggregate(aggregate::AggregateArgs),
     Fit(fit::FitArgs),
+    #[command(subcommand)]
+    Plot(plot::PlotCommand),
 }
 
 /// A failure with the exit status it maps to.
@@ -82,6 +85,7 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
         Command::Sweep(command) => sweep::run(command),
         Command::Aggregate(args) => aggregate::run(args),
         Command::Fit(args) => fit::run(args),
+        Command::Plot(command) => plot::run(command),
     }
 }
 

@@ -36,6 +36,15 @@ pub enum FitError {
     Write { path: PathBuf, reason: String },
 }
 
+impl From<crate::io::FigureError> for FitError {
+    fn from(e: crate::io::FigureError) -> Self {
+        FitError::Write {
+            path: e.path,
+            reason: e.reason,
+        }
+    }
+}
+
 impl FitError {
     /// Whether the error is the input's (exit status 2) rather than the fit's or the disk's.
     pub fn is_bad_input(&self) -> bool {

@@ -6,8 +6,7 @@
 //!   at each row's own (Bi, n), and the curves of the fitted and published laws in a Newtonian
 //!   fluid (Bi = 0, n = 1).
 //!
-//! Text is set in the bundled DejaVu Sans (`assets/fonts`), so that a figure looks the same on
-//! every machine. The PNG is drawn to a temporary file and renamed into place.
+//! Both are written by `io::write_figure` (bundled font, atomic files).
 
 use super::drag_law::{Balance, DragLaw};
 use super::error::FitError;
@@ -16,14 +15,12 @@ use super::model::{predict_with, Model, Prediction};
 use super::published::correlations;
 use super::report::beside;
 use super::rows::{Observation, Row};
-use crate::io::write_atomic;
+use crate::io::{write_figure, DrawResult};
 use plotters::coord::{CoordTranslate, Shift};
 use plotters::prelude::*;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
-use std::sync::Once;
 
-const FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 const COLOURS: [RGBColor; 6] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
@@ -32,14 +29,6 @@ const COLOURS: [RGBColor; 6] = [
     RGBColor(255, 127, 14),
     RGBColor(23, 190, 207),
 ];
-
-fn register_font() {
-    static ONCE: Once = Once::new();
-    ONCE.call_once(|| {
-        // The bundled font is valid; a failure here would leave text undrawn, not wrong.
-        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
-    });
-}
 
 /// Points of one law on a parity panel.
 struct Series {
@@ -97,8 +86,6 @@ fn log_range(values: impl Iterator<Item = f64>) -> Range<f64> {
     }
     lo / 1.5..hi * 1.5
 }
-
-type DrawResult<T> = Result<T, String>;
 
 /// A log axis's tick label: plain between 0.01 and 10⁴, else `1e-5`.
 fn tick(v: &f64) -> String {
@@ -319,46 +306,6 @@ fn draw_drag<DB: DrawingBackend>(
     legend(&mut chart, SeriesLabelPosition::UpperRight)
 }
 
-/// Draws `draw` into `stem.svg` and `stem.png`, and returns their paths.
-fn both_formats(
-    stem: &Path,
-    size: (u32, u32),
-    draw: impl Fn(&DrawingArea<SVGBackend, Shift>) -> DrawResult<()>,
-    draw_png: impl Fn(&DrawingArea<BitMapBackend, Shift>) -> DrawResult<()>,
-) -> Result<Vec<PathBuf>, FitError> {
-    let svg_path = stem.with_extension("svg");
-    let png_path = stem.with_extension("png");
-    let write_error = |path: &Path, reason: String| FitError::Write {
-        path: path.into(),
-        reason,
-    };
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-        root.fill(&WHITE)
-            .map_err(|e| write_error(&svg_path, format!("{e:?}")))?;
-        draw(&root).map_err(|e| write_error(&svg_path, e))?;
-        root.present()
-            .map_err(|e| write_error(&svg_path, format!("{e:?}")))?;
-    }
-    write_atomic(&svg_path, svg.as_bytes()).map_err(|e| write_error(&svg_path, e.to_string()))?;
-    let name = png_path
-        .file_name()
-        .map(|n| n.to_string_lossy().to_string())
-        .unwrap_or_default();
-    let temporary = png_path.with_file_name(format!(".{name}.tmp{}.png", std::process::id()));
-    {
-        let root = BitMapBackend::new(&temporary, size).into_drawing_area();
-        root.fill(&WHITE)
-            .map_err(|e| write_error(&png_path, format!("{e:?}")))?;
-        draw_png(&root).map_err(|e| write_error(&png_path, e))?;
-        root.present()
-            .map_err(|e| write_error(&png_path, format!("{e:?}")))?;
-    }
-    std::fs::rename(&temporary, &png_path).map_err(|e| write_error(&png_path, e.to_string()))?;
-    Ok(vec![svg_path, png_path])
-}
-
 /// Writes the parity plot and, for a drag law, the drag plot, at `stem`_parity and `stem`_drag.
 pub fn write_plots(
     stem: &Path,
@@ -367,7 +314,6 @@ pub fn write_plots(
     theta: &[f64],
     compare: bool,
 ) -> Result<Vec<PathBuf>, FitError> {
-    register_font();
     let fitted: Vec<Option<Prediction>> =
         rows.iter().map(|r| Some(model.predict(r, theta))).collect();
     let [u, cd] = parity_points(rows, &fitted);
@@ -399,14 +345,14 @@ pub fn write_plots(
             });
         }
     }
-    let mut written = both_formats(
+    let mut written = write_figure(
         &beside(stem, "_parity"),
         (1300, 620),
         |area| parity_figure(area, &velocity_series, &cd_series),
         |area| parity_figure(area, &velocity_series, &cd_series),
     )?;
     if let Some(law) = model.drag_law() {
-        written.extend(both_formats(
+        written.extend(write_figure(
             &beside(stem, "_drag"),
             (900, 650),
             |area| draw_drag(area, model, law, rows, theta),

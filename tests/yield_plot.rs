@@ -36,7 +36,10 @@ fn the_yield_surface_of_a_towed_bingham_sphere_is_drawn_with_the_summarys_envelo
     // The towed sphere moves along x relative to the fluid: the plane holds x.
     assert!(stdout.contains("plane y–x"), "{stdout}");
     let svg = std::fs::read_to_string(dir.path().join("run/yield_surface.svg")).unwrap();
-    assert!(svg.contains("yield surface") && svg.contains("unyielded caps"));
+    assert!(
+        svg.contains("yield surface") && svg.contains("Bi 10, n 0.7"),
+        "{svg:.2000}"
+    );
     let png = std::fs::read(dir.path().join("run/yield_surface.png")).unwrap();
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
     // The plane holds the axis, so it sees the envelope's 3-D extent along the motion within

@@ -74,6 +74,20 @@ fn snapshot_steps(run: &Path) -> Vec<u64> {
     steps
 }
 
+/// `v` to four significant digits, without trailing zeros.
+fn significant(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let digits = (3 - v.abs().log10().floor() as i32).max(0) as usize;
+    let text = format!("{v:.digits$}");
+    if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        text
+    }
+}
+
 /// The title's groups, from `summary.json` when the run has written one.
 fn groups_text(run: &Path) -> String {
     let Ok(text) = std::fs::read_to_string(run.join("summary.json")) else {
@@ -89,7 +103,7 @@ fn groups_text(run: &Path) -> String {
         ("Re*", value("groups", "re_star")),
     ]
     .iter()
-    .filter_map(|(name, v)| v.map(|v| format!("{name} {v:.3}")))
+    .filter_map(|(name, v)| v.map(|v| format!("{name} {}", significant(v))))
     .collect::<Vec<_>>()
     .join(", ")
 }

@@ -1,7 +1,7 @@
 //! The yielded region as a picture (the seed paper's Figure 3): $|\tau|/\tau_y$ in the plane
 //! through the sphere's axis, coloured on a log scale from 0.1 (blue, unyielded) through 1 to 10
 //! (red, yielded), the yield surface $|\tau| = \tau_y$ as a black line, the unyielded caps on the
-//! sphere filled grey, and the sphere white. Lengths are in diameters from the centre.
+//! sphere filled grey (in the legend only where the grid resolves some), and the sphere white. Lengths are in diameters from the centre.
 
 use super::contour::level_line;
 use super::slice::{YieldSlice, CAP};
@@ -102,11 +102,13 @@ pub fn draw_yield_slice<DB: DrawingBackend>(
     chart
         .draw_series(cells(false).map(|(n, c)| Rectangle::new(c, colour(slice.ratio[n]).filled())))
         .map_err(e)?;
-    chart
+    let caps = chart
         .draw_series(cells(true).map(|(_, c)| Rectangle::new(c, CAP_COLOUR.filled())))
-        .map_err(e)?
-        .label("unyielded caps")
-        .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 14, y + 5)], CAP_COLOUR.filled()));
+        .map_err(e)?;
+    if cells(true).next().is_some() {
+        caps.label("unyielded caps")
+            .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 14, y + 5)], CAP_COLOUR.filled()));
+    }
     let scaled: [Vec<f64>; 2] =
         std::array::from_fn(|p| slice.centres[p].iter().map(|c| c / d).collect());
     let inside = |p: &(f64, f64)| p.0.abs() <= wx && p.1.abs() <= wz;

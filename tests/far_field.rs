@@ -180,33 +180,28 @@ fn a_yield_stress_plug_crosses_the_outflow_face_unharmed() {
     assert!(divergence < 1e-11, "{divergence}");
 }
 
-/// A channel 0 ≤ y ≤ 2 between walls (h = 1), 8 h long, fed by a uniform stream at its
-/// flow rate through a free-stream face and left through an outflow face, in creeping flow
-/// (Re = U h ρ/μ ≲ 0.1). The flow develops from the uniform inflow to the Herschel–Bulkley
-/// Poiseuille profile of that flow rate, G = −∂p/∂x = 1 (VALIDATION.md §5.1), within a few h;
-/// the developed profile, its pressure gradient and its plug must reach the outflow face
-/// unchanged. The periodic channel gives the profile within 1 % of u_plug at 32 cells
-/// (`hb_poiseuille_profile`), the bound held here up to the face.
-#[test]
-#[ignore = "not met yet (issue 21): the last cells before the outflow face never settle with a yield-stress fluid (docs/VALIDATION.md, far-field faces); 90 s: cargo test --release --test far_field -- --ignored"]
-fn a_herschel_bulkley_channel_develops_to_the_exact_profile_and_leaves_through_the_outflow_face() {
-    let (cells, length) = (32, 8.0);
-    let h = 2.0 / cells as f64;
-    let law = herschel_bulkley();
-    let exact = HbPoiseuille {
-        yield_stress: law.yield_stress,
-        consistency: law.consistency,
-        flow_index: law.flow_index,
-    };
-    let mean = exact.flow_rate() / 2.0;
+/// The cells across the channel of [`developing_channel`].
+const CHANNEL_CELLS: usize = 32;
+
+/// A channel 0 ≤ y ≤ 2 between walls (h = 1), 8 h long at 32 cells across (128 × 32 × 1), fed
+/// by a uniform stream of speed `mean` through a free-stream face and left through an outflow
+/// face, run with steps of 0.05 until the largest change per step is below 1e-9 `scale` (at
+/// most `max_steps`). Returns the grid and the final state.
+fn developing_channel(
+    rheology: Rheology,
+    mean: f64,
+    scale: f64,
+    max_steps: u64,
+) -> (Grid, FluidState) {
+    let h = 2.0 / CHANNEL_CELLS as f64;
     let wall = Boundary::Wall { velocity: [0.0; 3] };
     let inflow = Boundary::FreeStream {
         velocity: [mean, 0.0, 0.0],
     };
     let grid = Grid::from_axes(
         [
-            AxisCoordinates::uniform((length / h) as usize, h, 0.0),
-            AxisCoordinates::uniform(cells, h, 0.0),
+            AxisCoordinates::uniform(4 * CHANNEL_CELLS, h, 0.0),
+            AxisCoordinates::uniform(CHANNEL_CELLS, h, 0.0),
             AxisCoordinates::uniform(1, h, 0.0),
         ],
         [
@@ -215,28 +210,96 @@ fn a_herschel_bulkley_channel_develops_to_the_exact_profile_and_leaves_through_t
             [Boundary::Periodic; 2],
         ],
     );
-    let rheology = Rheology::HerschelBulkley(law);
     let (mut solver, mut state) = solver_for(&grid, rheology);
-    let u_plug = exact.velocity(0.0);
-    let dt = 0.05;
-    while state.max_change() > 1e-9 * u_plug || state.step < 10 {
-        let stats = solver.step(&mut state, dt);
+    while state.max_change() > 1e-9 * scale || state.step < 10 {
+        let stats = solver.step(&mut state, 0.05);
         assert!(stats.viscous.converged, "step {}: {stats:?}", state.step);
         assert!(
-            state.step < 1500,
-            "not steady after 1500 steps: max change {:.3e} per step",
+            state.step < max_steps,
+            "not steady after {max_steps} steps: max change {:.3e} per step",
             state.max_change()
         );
     }
+    (grid, state)
+}
+
+/// The largest |u − exact(y − 1)| / `scale` over the centres of column `i`.
+fn column_error(
+    grid: &Grid,
+    state: &FluidState,
+    i: usize,
+    exact: impl Fn(f64) -> f64,
+    scale: f64,
+) -> f64 {
+    (1..=CHANNEL_CELLS)
+        .map(|j| {
+            let u = 0.5 * (state.velocity[0].at(i - 1, j, 1) + state.velocity[0].at(i, j, 1));
+            (u - exact(grid.centre(1, j) - 1.0)).abs() / scale
+        })
+        .fold(0.0, f64::max)
+}
+
+/// −∂p/∂x on the centre line at column `i`.
+fn centre_line_gradient(state: &FluidState, i: usize) -> f64 {
+    let h = 2.0 / CHANNEL_CELLS as f64;
+    let mid = CHANNEL_CELLS / 2;
+    let p = |i: usize| 0.5 * (state.pressure.at(i, mid, 1) + state.pressure.at(i, mid + 1, 1));
+    -(p(i + 1) - p(i - 1)) / (2.0 * h)
+}
+
+/// The Newtonian control of the channel below: with ν = 1 (Re = U h/ν = 0.1) the flow develops
+/// to the Poiseuille parabola u = (3U/2)(1 − η²), G = 3μU/h², which the quadratic wall closure
+/// represents exactly on a uniform grid; the outflow face must let it leave unchanged. The one
+/// discrete defect is the flow rate: the cell-centre sum of the parabola misses its integral by
+/// δ²/8 = 4.9e-4 (δ = h/16), so the discrete parabola carries U by being that much steeper; 1e-3
+/// bounds it. Measured: 4.88e-4 at 4 h, 6 h and the outflow cell, G/(3μU/h²) = 0.999512, steady
+/// (1e-9 U per step) after 45 steps (319 with the outflow face's normal velocity held through
+/// the viscous solve, before the Neumann closure).
+#[test]
+fn a_newtonian_channel_develops_to_poiseuille_flow_and_leaves_through_the_outflow_face() {
+    let mean = 0.1;
+    let (grid, state) =
+        developing_channel(Rheology::Newtonian { viscosity: 1.0 }, mean, mean, 2000);
     let nx = grid.cells[0];
-    let profile_error = |i: usize| {
-        (1..=cells)
-            .map(|j| {
-                let u = 0.5 * (state.velocity[0].at(i - 1, j, 1) + state.velocity[0].at(i, j, 1));
-                (u - exact.velocity(grid.centre(1, j) - 1.0)).abs() / u_plug
-            })
-            .fold(0.0, f64::max)
+    let exact = |eta: f64| 1.5 * mean * (1.0 - eta * eta);
+    let errors: Vec<f64> = [nx / 2, 3 * nx / 4, nx]
+        .iter()
+        .map(|&i| column_error(&grid, &state, i, exact, 1.5 * mean))
+        .collect();
+    let gradients: Vec<f64> = [5 * nx / 8, 3 * nx / 4, 7 * nx / 8]
+        .iter()
+        .map(|&i| centre_line_gradient(&state, i) / (3.0 * mean))
+        .collect();
+    println!(
+        "steady after {} steps; profile error / u_max at 4h, 6h, the outflow cell: {:.3e} {:.3e} {:.3e}; G / (3μU/h²) at 5h, 6h, 7h: {:.6} {:.6} {:.6}",
+        state.step, errors[0], errors[1], errors[2], gradients[0], gradients[1], gradients[2]
+    );
+    assert!(errors.iter().all(|&e| e < 1e-3), "{errors:?}");
+    assert!(
+        gradients.iter().all(|&g| (g - 1.0).abs() < 1e-3),
+        "{gradients:?}"
+    );
+}
+
+/// The same channel with the Herschel–Bulkley fluid above: it must develop to the
+/// Herschel–Bulkley Poiseuille profile of the inflow's flow rate, G = −∂p/∂x = 1 (VALIDATION.md
+/// §5.1), and its plug must reach the outflow face unchanged. The periodic channel gives the
+/// profile within 1 % of u_plug at 32 cells (`hb_poiseuille_profile`), the bound held here up
+/// to the face.
+#[test]
+#[ignore = "not met yet (issue 21): the last cells before the outflow face never settle with a yield-stress fluid (docs/VALIDATION.md, far-field faces); 90 s: cargo test --release --test far_field -- --ignored"]
+fn a_herschel_bulkley_channel_develops_to_the_exact_profile_and_leaves_through_the_outflow_face() {
+    let law = herschel_bulkley();
+    let exact = HbPoiseuille {
+        yield_stress: law.yield_stress,
+        consistency: law.consistency,
+        flow_index: law.flow_index,
     };
+    let rheology = Rheology::HerschelBulkley(law);
+    let u_plug = exact.velocity(0.0);
+    let (grid, state) = developing_channel(rheology, exact.flow_rate() / 2.0, u_plug, 1500);
+    let (nx, cells) = (grid.cells[0], CHANNEL_CELLS);
+    let h = grid.spacing[1];
     let mut diagnostics = YieldDiagnostics::new(&grid);
     diagnostics.compute(&grid, &state.velocity, &rheology);
     let plug_error_cells = |i: usize| {
@@ -245,32 +308,9 @@ fn a_herschel_bulkley_channel_develops_to_the_exact_profile_and_leaves_through_t
             .count();
         (0.5 * unyielded as f64 * h - exact.yield_stress).abs() / h
     };
-    // −∂p/∂x at the centre line over the developed half, against G = 1.
-    let gradient = |i: usize| {
-        let p = |i: usize| {
-            0.5 * (state.pressure.at(i, cells / 2, 1) + state.pressure.at(i, cells / 2 + 1, 1))
-        };
-        -(p(i + 1) - p(i - 1)) / (2.0 * h)
-    };
-    println!(
-        "steady after {} steps; profile error / u_plug at x = 2h, 4h, 6h, the outflow cell: {:.4} {:.4} {:.4} {:.4}; plug error [cells] at 6h and the outflow cell: {:.2} {:.2}; G at 5h, 6h, 7h: {:.4} {:.4} {:.4}",
-        state.step,
-        profile_error(nx / 4),
-        profile_error(nx / 2),
-        profile_error(3 * nx / 4),
-        profile_error(nx),
-        plug_error_cells(3 * nx / 4),
-        plug_error_cells(nx),
-        gradient(5 * nx / 8),
-        gradient(3 * nx / 4),
-        gradient(7 * nx / 8),
-    );
     for i in [nx / 2, 3 * nx / 4, nx] {
-        assert!(
-            profile_error(i) < 0.01,
-            "profile at cell {i}: {}",
-            profile_error(i)
-        );
+        let error = column_error(&grid, &state, i, |eta| exact.velocity(eta), u_plug);
+        assert!(error < 0.01, "profile at cell {i}: {error}");
         assert!(
             plug_error_cells(i) <= 1.0,
             "plug at cell {i}: {} cells",
@@ -278,10 +318,7 @@ fn a_herschel_bulkley_channel_develops_to_the_exact_profile_and_leaves_through_t
         );
     }
     for i in [5 * nx / 8, 3 * nx / 4, 7 * nx / 8] {
-        assert!(
-            (gradient(i) - 1.0).abs() < 0.01,
-            "G at cell {i}: {}",
-            gradient(i)
-        );
+        let g = centre_line_gradient(&state, i);
+        assert!((g - 1.0).abs() < 0.01, "G at cell {i}: {g}");
     }
 }

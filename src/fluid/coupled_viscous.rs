@@ -24,6 +24,11 @@
 //! wall half-cell integrates the shear rate to first order, an error of $h^2\dot\gamma'_w/8$
 //! in every velocity: 1.2 % of the plug velocity for $n = 0.5$, plug fraction 0.5, 32 cells.)
 //!
+//! An outflow face's normal component is not an unknown: no normal stress passes between it
+//! and the last unknown (its zero gradient), and it is set equal to that unknown after the
+//! solve (`grid::extrapolate_outflow`). The shear stress on the face still takes the face's
+//! normal velocity as it stands (from the step before).
+//!
 //! The solve is conjugate gradients preconditioned, component by component, by one V-cycle of
 //! the diagonal block $\sigma u_c - \partial_c(2\nu\,\partial_c u_c) - \sum_{a\ne c}
 //! \partial_a(\nu\,\partial_a u_c)$ (`solvers::DiffusionOperator`), which by Korn's inequality is
@@ -84,6 +89,7 @@ impl CoupledViscous {
                 std::array::from_fn(
                     |side| match (grid.boundaries[a][side], layout.centring[a]) {
                         (Boundary::Periodic, _) => AxisBc::Periodic,
+                        (Boundary::Outflow, Centring::Node) => AxisBc::Neumann,
                         (_, Centring::Node)
                         | (Boundary::Wall { .. } | Boundary::FreeStream { .. }, Centring::Cell) => {
                             AxisBc::Dirichlet
@@ -284,6 +290,7 @@ fn apply_operator(
     for normal in &mut strain.normal {
         wrap_periodic(normal, &cell_layout);
     }
+    release_outflow_normal_stress(grid, &mut strain.normal);
     let dims = v[0].dims;
     let s = [1, dims[0], dims[0] * dims[1]];
     let inv_h = grid.spacing.map(|h| 1.0 / h);
@@ -302,6 +309,38 @@ fn apply_operator(
             // SAFETY: every point is written by exactly one task.
             unsafe { os.set(n, sigma * u[n] - divergence) };
         });
+    }
+}
+
+/// Sets to zero the normal stress $2\nu D_{cc}$ in the cells next to each outflow face normal to
+/// $c$: the face's zero gradient $\partial u_c/\partial n = 0$, so that no normal stress passes
+/// between the last unknown and the face (whose value is set equal to it after the solve), in
+/// the residual and in the corrections alike. Only diagonal entries and links to the face's
+/// values change, so the operator stays symmetric.
+fn release_outflow_normal_stress(grid: &Grid, normal: &mut [Field; 3]) {
+    for (c, field) in normal.iter_mut().enumerate() {
+        for side in 0..2 {
+            if grid.boundaries[c][side] == Boundary::Outflow {
+                let cell = if side == 0 { 1 } else { grid.cells[c] };
+                zero_layer(field, c, cell);
+            }
+        }
+    }
+}
+
+/// Sets to zero the layer at padded index `index` along `axis`.
+fn zero_layer(field: &mut Field, axis: usize, index: usize) {
+    let dims = field.dims;
+    let (a, b) = ((axis + 1) % 3, (axis + 2) % 3);
+    let mut at = [0usize; 3];
+    at[axis] = index;
+    for p in 0..dims[a] {
+        for q in 0..dims[b] {
+            at[a] = p;
+            at[b] = q;
+            let n = field.index(at[0], at[1], at[2]);
+            field.data[n] = 0.0;
+        }
     }
 }
 

@@ -5,7 +5,10 @@
 //! solved by the multigrid engine with the stencil closures of `solvers::stencil`: no-slip walls
 //! impose $u_c = u_{w,c}$ through a second-order ghost, whose wall source
 //! $\nu\,\tfrac83 u_{w,c}/h^2$ is added to $b_c$ here; free-slip walls impose zero shear; the
-//! wall-normal component is held at zero on the wall. The time step never depends on $\nu$.
+//! wall-normal component is held at zero on the wall (at the stream's on a free-stream face).
+//! On an outflow face the normal component's zero gradient is part of the operator: no flux
+//! between the last unknown and the face, whose value is set equal to it after the solve
+//! (`grid::extrapolate_outflow`). The time step never depends on $\nu$.
 
 use super::ViscousResponse;
 use crate::grid::{Boundary, Centring, Field, Grid};
@@ -32,6 +35,7 @@ impl Viscous {
                 std::array::from_fn(
                     |side| match (grid.boundaries[a][side], layout.centring[a]) {
                         (Boundary::Periodic, _) => AxisBc::Periodic,
+                        (Boundary::Outflow, Centring::Node) => AxisBc::Neumann,
                         (_, Centring::Node) => AxisBc::Dirichlet,
                         (Boundary::Wall { .. } | Boundary::FreeStream { .. }, Centring::Cell) => {
                             AxisBc::Dirichlet

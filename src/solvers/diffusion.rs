@@ -9,7 +9,9 @@
 //! node-centred ones. Boundary rows close the stencil as the viscous ghosts do: a no-slip wall
 //! half a cell away (`Dirichlet` on a cell-centred axis) has the odd ghost $x_0 = -x_1$, so the
 //! wall link adds $2k_w/h^2$ to the diagonal; a free-slip wall (`Neumann`) has no flux; a wall
-//! node (`Dirichlet` on a node-centred axis) is held at zero and is not an unknown. The matrix is
+//! node (`Dirichlet` on a node-centred axis) is held at zero and is not an unknown; an outflow
+//! face's node (`Neumann` on a node-centred axis) is not an unknown either, and no flux passes
+//! between it and the last unknown. The matrix is
 //! symmetric, and positive definite for $\sigma > 0$ or with a Dirichlet side.
 //!
 //! Coarse levels are re-discretised with coarsened coefficients: along the link direction the
@@ -532,6 +534,7 @@ fn assemble_level(level: &mut Level, bc: &[[AxisBc; 2]; 3], sigma: f64) {
                 let wall_weight = |side: usize| match (layout.centring[a], bc[a][side]) {
                     (Centring::Cell, AxisBc::Dirichlet) => 2.0,
                     (Centring::Cell, _) => 0.0,
+                    (Centring::Node, AxisBc::Neumann) => 0.0,
                     (Centring::Node, _) => 1.0,
                 };
                 diagonal += k_minus * inv_h2[a] * if boundary_minus { wall_weight(0) } else { 1.0 };

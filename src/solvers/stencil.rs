@@ -147,8 +147,18 @@ impl AxisStencil {
                     }
                 }
             }
+        } else if n >= 2 {
+            // A node-centred axis: a Dirichlet end node holds its value and is not an unknown;
+            // at a Neumann end (an outflow face's normal velocity, ∂u/∂n = 0) no flux passes
+            // between the last unknown and the end node, which is set equal to it afterwards.
+            for (row, side) in [(1usize, 0usize), (n - 1, 1)] {
+                if bc[side] == AxisBc::Neumann {
+                    let outer = if side == 0 { &mut minus } else { &mut plus };
+                    centre[row] += outer[row];
+                    outer[row] = 0.0;
+                }
+            }
         }
-        // A node-centred axis needs no change: its wall nodes hold zero.
         AxisStencil {
             minus,
             centre,

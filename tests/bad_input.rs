@@ -669,25 +669,6 @@ fn a_sphere_whose_kernels_leave_the_core_exits_2() {
 }
 
 #[test]
-fn a_yield_stress_fluid_with_a_far_field_face_exits_2() {
-    let dir = tempfile::tempdir().unwrap();
-    let text = SMALL_CAVITY
-        .replacen("x_max = \"wall\"", "x_max = \"outflow\"", 1)
-        .replacen(
-            "viscosity = 0.01",
-            "[fluid.rheology]\nmodel = \"bingham\"\nyield_stress = 0.1\nplastic_viscosity = 0.01\nregularisation = \"papanastasiou\"\nexponent = 100.0",
-            1,
-        );
-    rejected_with(
-        dir.path(),
-        "yield_outflow",
-        &text,
-        "a yield-stress fluid leaving through an outflow face",
-        "boundary must have no free-stream or outflow face with a non-Newtonian [fluid.rheology]",
-    );
-}
-
-#[test]
 fn the_stability_step_limit_with_a_yield_stress_fluid_exits_2() {
     let dir = tempfile::tempdir().unwrap();
     let text = SMALL_CAVITY

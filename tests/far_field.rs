@@ -285,9 +285,12 @@ fn a_newtonian_channel_develops_to_poiseuille_flow_and_leaves_through_the_outflo
 /// Herschel–Bulkley Poiseuille profile of the inflow's flow rate, G = −∂p/∂x = 1 (VALIDATION.md
 /// §5.1), and its plug must reach the outflow face unchanged. The periodic channel gives the
 /// profile within 1 % of u_plug at 32 cells (`hb_poiseuille_profile`), the bound held here up
-/// to the face.
+/// to the face. This needs the outflow face's normal velocity tied to its last unknown inside
+/// the coupled viscous operator: with it held from the step before, the last cells never
+/// settled (still 2e-2 u_plug a step after 1500 steps). Measured: steady (1e-9 u_plug per step)
+/// after 137 steps; profile error 3.6e-3, 2.7e-3, 2.5e-3 of u_plug at 4 h, 6 h and the outflow
+/// cell; the plug's edge within 0.2 cell in all three; G = 0.9938–0.9947 at 5 h–7 h.
 #[test]
-#[ignore = "not met yet (issue 21): the last cells before the outflow face never settle with a yield-stress fluid (docs/VALIDATION.md, far-field faces); 90 s: cargo test --release --test far_field -- --ignored"]
 fn a_herschel_bulkley_channel_develops_to_the_exact_profile_and_leaves_through_the_outflow_face() {
     let law = herschel_bulkley();
     let exact = HbPoiseuille {
@@ -308,17 +311,18 @@ fn a_herschel_bulkley_channel_develops_to_the_exact_profile_and_leaves_through_t
             .count();
         (0.5 * unyielded as f64 * h - exact.yield_stress).abs() / h
     };
-    for i in [nx / 2, 3 * nx / 4, nx] {
-        let error = column_error(&grid, &state, i, |eta| exact.velocity(eta), u_plug);
-        assert!(error < 0.01, "profile at cell {i}: {error}");
-        assert!(
-            plug_error_cells(i) <= 1.0,
-            "plug at cell {i}: {} cells",
-            plug_error_cells(i)
-        );
-    }
-    for i in [5 * nx / 8, 3 * nx / 4, 7 * nx / 8] {
-        let g = centre_line_gradient(&state, i);
-        assert!((g - 1.0).abs() < 0.01, "G at cell {i}: {g}");
-    }
+    let columns = [nx / 2, 3 * nx / 4, nx];
+    let errors = columns.map(|i| column_error(&grid, &state, i, |eta| exact.velocity(eta), u_plug));
+    let plugs = columns.map(plug_error_cells);
+    let gradients = [5 * nx / 8, 3 * nx / 4, 7 * nx / 8].map(|i| centre_line_gradient(&state, i));
+    println!(
+        "steady after {} steps; profile error / u_plug at 4h, 6h, the outflow cell: {:.3e} {:.3e} {:.3e}; plug edge error [cells]: {plugs:?}; G at 5h, 6h, 7h: {:.6} {:.6} {:.6}",
+        state.step, errors[0], errors[1], errors[2], gradients[0], gradients[1], gradients[2]
+    );
+    assert!(errors.iter().all(|&e| e < 0.01), "{errors:?}");
+    assert!(plugs.iter().all(|&p| p <= 1.0), "{plugs:?}");
+    assert!(
+        gradients.iter().all(|&g| (g - 1.0).abs() < 0.01),
+        "{gradients:?}"
+    );
 }

@@ -116,6 +116,48 @@ fn the_bundled_example_is_a_valid_case() {
     assert_eq!(case.grid.cells, [64, 64, 1]);
 }
 
+/// A yield-stress fluid may leave through an outflow face (issue 21; validated by the developing
+/// Herschel–Bulkley channel of `tests/far_field.rs`): the Bingham lid cavity with its x_max wall
+/// replaced by an outflow face runs to the end, its viscous solves converged and its velocity
+/// divergence-free.
+#[test]
+fn a_yield_stress_fluid_runs_with_an_outflow_face() {
+    let dir = tempfile::tempdir().unwrap();
+    let case = SMALL_CAVITY
+        .replacen("x_max = \"wall\"", "x_max = \"outflow\"", 1)
+        .replacen(
+            "viscosity = 0.01",
+            "[fluid.rheology]\nmodel = \"bingham\"\nyield_stress = 0.1\nplastic_viscosity = 0.01\nregularisation = \"papanastasiou\"\nexponent = 100.0",
+            1,
+        );
+    assert!(case.contains("outflow") && case.contains("bingham"));
+    std::fs::write(dir.path().join("outflow.toml"), case).unwrap();
+    let out = settle(&["run", "outflow.toml", "--out", "outflow"], dir.path());
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let series = std::fs::read_to_string(dir.path().join("outflow/timeseries.csv")).unwrap();
+    let header: Vec<&str> = series.lines().next().unwrap().split(',').collect();
+    let last: Vec<f64> = series
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let column = |name: &str| last[header.iter().position(|h| *h == name).unwrap()];
+    assert_eq!(column("step"), 20.0);
+    assert_eq!(column("viscous_converged"), 1.0);
+    assert!(column("kinetic_energy").is_finite() && column("kinetic_energy") > 0.0);
+    assert!(
+        column("max_divergence_dt") < 1e-9,
+        "{}",
+        column("max_divergence_dt")
+    );
+}
+
 /// The bundled Bingham channel (VALIDATION.md §5.1): runs to a steady state, its plug moves at the
 /// the rms speed it should, the yielded mask and viscosity are in the snapshots, and the
 /// yielded volume in the series is the exact one within one cell on each side of each yield surface.

@@ -24,8 +24,8 @@
 //! hydrodynamic force, $F = \mathbf F_h\cdot\hat{\mathbf x}$. It runs in CFL steps, as the box
 //! does: the stability step limit (`time.step_limit`) is many CFL steps long where inertia is
 //! weak, but a held sphere's drag then creeps to its steady value over hundreds of steps
-//! (docs/VALIDATION.md), so it is not the kind's. Newtonian fluids only, for now (the far-field
-//! faces and the stretched grid are).
+//! (docs/VALIDATION.md), so it is not the kind's. Newtonian fluids only, for now (the stretched
+//! grid's variable-viscosity solve is not there yet).
 
 use super::regularisation::{Fluid, RegularisationInputs};
 use super::unbounded::Unbounded;
@@ -130,7 +130,7 @@ pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseErr
         if bi > 0.0 || n != 1.0 {
             return Err(invalid(
                 &key("unbounded"),
-                "be false with a yield stress or a flow index other than 1, for now (the far-field faces and stretched grids run Newtonian fluids only)",
+                "be false with a yield stress or a flow index other than 1, for now (stretched grids run Newtonian fluids only)",
                 format!("true with bingham = {bi}, flow_index = {n}"),
                 file,
             ));

@@ -183,18 +183,6 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
             ))
         }
     };
-    let far_field = grid
-        .boundaries
-        .iter()
-        .flatten()
-        .any(|b| matches!(b, Boundary::FreeStream { .. } | Boundary::Outflow));
-    if far_field && rheology.constant_viscosity().is_none() {
-        return Err(ck.invalid(
-            "boundary",
-            "have no free-stream or outflow face with a non-Newtonian [fluid.rheology], for now (they are validated for Newtonian fluids only)",
-            "a far-field face",
-        ));
-    }
     if !grid.is_uniform() && rheology.constant_viscosity().is_none() {
         return Err(ck.invalid(
             "domain.core",

@@ -24,28 +24,35 @@
 //! wall half-cell integrates the shear rate to first order, an error of $h^2\dot\gamma'_w/8$
 //! in every velocity: 1.2 % of the plug velocity for $n = 0.5$, plug fraction 0.5, 32 cells.)
 //!
-//! An outflow face's normal component is not an unknown: no normal stress passes between it
-//! and the last unknown (its zero gradient), and it is set equal to that unknown after the
-//! solve (`grid::extrapolate_outflow`). The shear stress on the face still takes the face's
-//! normal velocity as it stands (from the step before).
+//! An outflow face's normal component is not an unknown: it is tied to the last unknown inside
+//! the operator (its zero gradient $\partial u_n/\partial n = 0$, the residual and every
+//! correction alike), and set equal to it after the solve (`grid::extrapolate_outflow`). So no
+//! normal stress passes between the two, and the shear stress on the face,
+//! $\nu\,\partial_t u_n$ with the zero-gradient tangential ghosts, takes the iterate's own
+//! normal velocity. Taking it from the step before is an explicit viscous coupling at
+//! $\nu\Delta t/h^2$: a developing Herschel–Bulkley channel never settled at its outflow face
+//! that way. The tie costs the symmetry: a tangential component's last row takes the face shear
+//! of the last normal unknowns, whose rows do not take it back.
 //!
-//! The solve is conjugate gradients preconditioned, component by component, by one V-cycle of
-//! the diagonal block $\sigma u_c - \partial_c(2\nu\,\partial_c u_c) - \sum_{a\ne c}
-//! \partial_a(\nu\,\partial_a u_c)$ (`solvers::DiffusionOperator`), which by Korn's inequality is
-//! spectrally equivalent to the coupled operator with a constant independent of the contrast.
+//! The solve is conjugate gradients, or BiCGStab where an outflow face makes the operator
+//! nonsymmetric, preconditioned component by component by one V-cycle of the diagonal block
+//! $\sigma u_c - \partial_c(2\nu\,\partial_c u_c) - \sum_{a\ne c} \partial_a(\nu\,\partial_a u_c)$
+//! (`solvers::DiffusionOperator`, with the outflow face's zero gradient), which by Korn's
+//! inequality is spectrally equivalent to the symmetric coupled operator with a constant
+//! independent of the contrast.
 
 use super::strain_rate::{StaggeredScalar, StrainRate};
 use super::ViscousResponse;
 use crate::grid::{
-    fill_velocity_ghosts, fill_velocity_ghosts_with, wrap_periodic, Boundary, Centring, Field,
-    Grid, Layout, WallGhost,
+    extrapolate_outflow, fill_velocity_ghosts, fill_velocity_ghosts_with, wrap_periodic, Boundary,
+    Centring, Field, Grid, Layout, WallGhost,
 };
 use crate::parallel::{for_each_point, SharedMut};
 use crate::rheology::{Rheology, ViscosityLaw};
 use crate::solvers::{
-    conjugate_gradient, max_abs, symmetric_cycles_from_zero, symmetric_cycles_from_zero_near,
-    AxisBc, DiffusionOperator, KrylovSystem, KrylovWork, Multigrid, MultigridSettings, SolveStats,
-    Window,
+    bicgstab, conjugate_gradient, max_abs, symmetric_cycles_from_zero,
+    symmetric_cycles_from_zero_near, AxisBc, BiCgStabWork, DiffusionOperator, KrylovSystem,
+    KrylovWork, Multigrid, MultigridSettings, SolveStats, Window,
 };
 
 /// Operators, preconditioners and work arrays of the coupled solve.
@@ -62,10 +69,40 @@ pub struct CoupledViscous {
     preconditioners: [DiffusionOperator; 3],
     multigrid: [Multigrid; 3],
     residual: [Field; 3],
-    work: KrylovWork,
+    krylov: Krylov,
     /// Relative tolerance: $\max|r/A_{pp}| \le \epsilon \max(|u_0|, |b/A_{pp}|)$.
     pub tolerance: f64,
     pub max_iterations: usize,
+}
+
+/// The Krylov method of the solve and its work vectors: CG while the operator is symmetric,
+/// BiCGStab once an outflow face ties a normal velocity to its last unknown.
+#[derive(Debug, Clone)]
+enum Krylov {
+    ConjugateGradient(Box<KrylovWork>),
+    BiCgStab(Box<BiCgStabWork>),
+}
+
+impl Krylov {
+    fn for_grid(grid: &Grid) -> Self {
+        let outflow = grid
+            .boundaries
+            .iter()
+            .flatten()
+            .any(|b| *b == Boundary::Outflow);
+        if outflow {
+            Krylov::BiCgStab(Box::new(BiCgStabWork::new(grid.cells)))
+        } else {
+            Krylov::ConjugateGradient(Box::new(KrylovWork::new(grid.cells)))
+        }
+    }
+
+    fn bytes(&self) -> usize {
+        match self {
+            Krylov::ConjugateGradient(work) => work.bytes(),
+            Krylov::BiCgStab(work) => work.bytes(),
+        }
+    }
 }
 
 impl CoupledViscous {
@@ -120,7 +157,7 @@ impl CoupledViscous {
             preconditioners,
             multigrid,
             residual: zero(),
-            work: KrylovWork::new(grid.cells),
+            krylov: Krylov::for_grid(grid),
             tolerance,
             max_iterations,
         }
@@ -136,7 +173,7 @@ impl CoupledViscous {
                 .sum::<usize>()
             + self.multigrid.iter().map(Multigrid::bytes).sum::<usize>()
             + self.residual.iter().map(Field::bytes).sum::<usize>()
-            + self.work.bytes()
+            + self.krylov.bytes()
     }
 
     /// The lagged dynamic viscosity at the cell centres [Pa s] of the last solve.
@@ -239,14 +276,15 @@ impl CoupledViscous {
             preconditioners: &self.preconditioners,
             multigrid: &mut self.multigrid,
         };
-        let stats = conjugate_gradient(
-            &mut system,
-            velocity,
-            &mut self.residual,
-            &mut self.work,
-            tolerance,
-            self.max_iterations,
-        );
+        let (residual, limit) = (&mut self.residual, self.max_iterations);
+        let stats = match &mut self.krylov {
+            Krylov::ConjugateGradient(work) => {
+                conjugate_gradient(&mut system, velocity, residual, work, tolerance, limit)
+            }
+            Krylov::BiCgStab(work) => {
+                bicgstab(&mut system, velocity, residual, work, tolerance, limit)
+            }
+        };
         fill_velocity_ghosts(grid, velocity);
         stats
     }
@@ -271,8 +309,8 @@ impl ViscousResponse for CoupledViscous {
     }
 }
 
-/// `out = σ v − ∇·(2ν D(v))` on the unknowns, with `v`'s ghosts filled for `grid`'s walls by
-/// the given closure.
+/// `out = σ v − ∇·(2ν D(v))` on the unknowns, with `v`'s outflow faces tied to their last
+/// unknowns and its ghosts filled for `grid`'s walls by the given closure.
 #[allow(clippy::too_many_arguments)]
 fn apply_operator(
     grid: &Grid,
@@ -284,13 +322,13 @@ fn apply_operator(
     v: &mut [Field; 3],
     out: &mut [Field; 3],
 ) {
+    extrapolate_outflow(grid, v);
     fill_velocity_ghosts_with(grid, v, closure);
     strain.compute_components(grid, v, Some(twice_nu));
     let cell_layout = grid.cell_layout();
     for normal in &mut strain.normal {
         wrap_periodic(normal, &cell_layout);
     }
-    release_outflow_normal_stress(grid, &mut strain.normal);
     let dims = v[0].dims;
     let s = [1, dims[0], dims[0] * dims[1]];
     let inv_h = grid.spacing.map(|h| 1.0 / h);
@@ -309,38 +347,6 @@ fn apply_operator(
             // SAFETY: every point is written by exactly one task.
             unsafe { os.set(n, sigma * u[n] - divergence) };
         });
-    }
-}
-
-/// Sets to zero the normal stress $2\nu D_{cc}$ in the cells next to each outflow face normal to
-/// $c$: the face's zero gradient $\partial u_c/\partial n = 0$, so that no normal stress passes
-/// between the last unknown and the face (whose value is set equal to it after the solve), in
-/// the residual and in the corrections alike. Only diagonal entries and links to the face's
-/// values change, so the operator stays symmetric.
-fn release_outflow_normal_stress(grid: &Grid, normal: &mut [Field; 3]) {
-    for (c, field) in normal.iter_mut().enumerate() {
-        for side in 0..2 {
-            if grid.boundaries[c][side] == Boundary::Outflow {
-                let cell = if side == 0 { 1 } else { grid.cells[c] };
-                zero_layer(field, c, cell);
-            }
-        }
-    }
-}
-
-/// Sets to zero the layer at padded index `index` along `axis`.
-fn zero_layer(field: &mut Field, axis: usize, index: usize) {
-    let dims = field.dims;
-    let (a, b) = ((axis + 1) % 3, (axis + 2) % 3);
-    let mut at = [0usize; 3];
-    at[axis] = index;
-    for p in 0..dims[a] {
-        for q in 0..dims[b] {
-            at[a] = p;
-            at[b] = q;
-            let n = field.index(at[0], at[1], at[2]);
-            field.data[n] = 0.0;
-        }
     }
 }
 

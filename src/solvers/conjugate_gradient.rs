@@ -8,26 +8,11 @@
 //! The Polak–Ribière form of $\beta$ (flexible CG) equals the classical one for an exactly
 //! symmetric preconditioner and keeps the iteration convergent when the multigrid cycle is only
 //! nearly symmetric (its coarsest solve is iterative). Convergence is judged in the max norm of
-//! the residual, or in a norm the system chooses. Dot products are summed row by row in a fixed order, so the iterates do not
-//! depend on the thread count.
+//! the residual, or in a norm the system chooses.
 
+use super::krylov::{combine, dot, KrylovSystem};
 use super::multigrid::SolveStats;
-use crate::grid::{Field, Layout};
-use crate::parallel::{for_each_point, max_rows, sum_points, SharedMut};
-
-/// The operator and preconditioner of a CG solve on three fields.
-pub trait KrylovSystem {
-    /// The unknowns of each component.
-    fn layouts(&self) -> &[Layout; 3];
-    /// $q = A p$ on the unknowns (may refresh `p`'s ghosts).
-    fn apply(&mut self, p: &mut [Field; 3], q: &mut [Field; 3]);
-    /// $z = M^{-1} r$ on the unknowns.
-    fn precondition(&mut self, r: &[Field; 3], z: &mut [Field; 3]);
-    /// The norm convergence is judged in (the max norm unless the system says otherwise).
-    fn norm(&self, r: &[Field; 3]) -> f64 {
-        max_abs(self.layouts(), r)
-    }
-}
+use crate::grid::Field;
 
 /// Work vectors of the iteration: $z$, $p$, $q = A p$.
 #[derive(Debug, Clone)]
@@ -54,48 +39,6 @@ impl KrylovWork {
             .chain(&self.q)
             .map(Field::bytes)
             .sum()
-    }
-}
-
-fn dot(layouts: &[Layout; 3], a: &[Field; 3], b: &[Field; 3]) -> f64 {
-    (0..3)
-        .map(|c| {
-            let (x, y) = (&a[c].data, &b[c].data);
-            sum_points(a[c].dims, layouts[c].range, |n| x[n] * y[n])
-        })
-        .sum()
-}
-
-pub fn max_abs(layouts: &[Layout; 3], a: &[Field; 3]) -> f64 {
-    (0..3)
-        .map(|c| {
-            let (field, layout) = (&a[c], &layouts[c]);
-            let (lo, hi) = layout.range[0];
-            max_rows(
-                layout.rows_j(),
-                layout.rows_k(),
-                layout.unknowns(),
-                |j, k| {
-                    let row = field.index(0, j, k);
-                    field.data[row + lo..=row + hi]
-                        .iter()
-                        .fold(0.0f64, |m, v| m.max(v.abs()))
-                },
-            )
-        })
-        .fold(0.0, f64::max)
-}
-
-/// `y = a x + b y` on the unknowns.
-fn combine(layouts: &[Layout; 3], a: f64, x: &[Field; 3], b: f64, y: &mut [Field; 3]) {
-    for c in 0..3 {
-        let xs = &x[c].data;
-        let dims = y[c].dims;
-        let ys = SharedMut::new(&mut y[c].data);
-        // SAFETY: every point is written by exactly one task.
-        for_each_point(dims, layouts[c].range, |n| unsafe {
-            ys.set(n, a * xs[n] + b * ys.get(n))
-        });
     }
 }
 

@@ -1,7 +1,7 @@
 //! A run's folder, exit statuses and failure handling (issue 2, "Outputs" and "health check").
 
 mod common;
-use common::{settle, SMALL_CAVITY};
+use common::{read_csv, settle, SMALL_CAVITY};
 use settle::config::Case;
 
 #[test]
@@ -138,16 +138,9 @@ fn a_yield_stress_fluid_runs_with_an_outflow_face() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let series = std::fs::read_to_string(dir.path().join("outflow/timeseries.csv")).unwrap();
-    let header: Vec<&str> = series.lines().next().unwrap().split(',').collect();
-    let last: Vec<f64> = series
-        .lines()
-        .last()
-        .unwrap()
-        .split(',')
-        .map(|v| v.parse().unwrap())
-        .collect();
-    let column = |name: &str| last[header.iter().position(|h| *h == name).unwrap()];
+    let (header, rows) = read_csv(&dir.path().join("outflow/timeseries.csv"));
+    let last = rows.last().unwrap();
+    let column = |name: &str| last[header.iter().position(|h| h == name).unwrap()];
     assert_eq!(column("step"), 20.0);
     assert_eq!(column("viscous_converged"), 1.0);
     assert!(column("kinetic_energy").is_finite() && column("kinetic_energy") > 0.0);

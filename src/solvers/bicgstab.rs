@@ -13,7 +13,7 @@
 //! viscous operator with an outflow face), where CG has no guarantee. Convergence is judged in
 //! the system's norm after each half-step, as in `conjugate_gradient`.
 
-use super::krylov::{combine, dot, KrylovSystem};
+use super::krylov::{combine, dot, initial_stats, KrylovSystem};
 use super::multigrid::SolveStats;
 use crate::grid::Field;
 
@@ -70,13 +70,7 @@ pub fn bicgstab(
     max_iterations: usize,
 ) -> SolveStats {
     let layouts = *system.layouts();
-    let initial = system.norm(residual);
-    let mut stats = SolveStats {
-        cycles: 0,
-        initial_residual: initial,
-        final_residual: initial,
-        converged: initial <= tolerance,
-    };
+    let mut stats = initial_stats(system, residual, tolerance);
     if stats.converged {
         return stats;
     }

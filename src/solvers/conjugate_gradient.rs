@@ -10,7 +10,7 @@
 //! nearly symmetric (its coarsest solve is iterative). Convergence is judged in the max norm of
 //! the residual, or in a norm the system chooses.
 
-use super::krylov::{combine, dot, KrylovSystem};
+use super::krylov::{combine, dot, initial_stats, KrylovSystem};
 use super::multigrid::SolveStats;
 use crate::grid::Field;
 
@@ -55,13 +55,7 @@ pub fn conjugate_gradient(
     max_iterations: usize,
 ) -> SolveStats {
     let layouts = *system.layouts();
-    let initial = system.norm(residual);
-    let mut stats = SolveStats {
-        cycles: 0,
-        initial_residual: initial,
-        final_residual: initial,
-        converged: initial <= tolerance,
-    };
+    let mut stats = initial_stats(system, residual, tolerance);
     if stats.converged {
         return stats;
     }

@@ -8,6 +8,7 @@
 //! Dot products are summed row by row in a fixed order, so the iterates do not depend on the
 //! thread count.
 
+use super::multigrid::SolveStats;
 use crate::grid::{Field, Layout};
 use crate::parallel::{for_each_point, max_rows, sum_points, SharedMut};
 
@@ -64,5 +65,21 @@ pub(super) fn combine(layouts: &[Layout; 3], a: f64, x: &[Field; 3], b: f64, y: 
         for_each_point(dims, layouts[c].range, |n| unsafe {
             ys.set(n, a * xs[n] + b * ys.get(n))
         });
+    }
+}
+
+/// The stats of a solve before its first iteration: the initial residual in the system's norm,
+/// converged if it is already within `tolerance`.
+pub(super) fn initial_stats(
+    system: &impl KrylovSystem,
+    residual: &[Field; 3],
+    tolerance: f64,
+) -> SolveStats {
+    let initial = system.norm(residual);
+    SolveStats {
+        cycles: 0,
+        initial_residual: initial,
+        final_residual: initial,
+        converged: initial <= tolerance,
     }
 }

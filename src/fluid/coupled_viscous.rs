@@ -135,7 +135,7 @@ impl CoupledViscous {
                     },
                 )
             });
-            DiffusionOperator::new(layout, grid.spacing, bc)
+            DiffusionOperator::new(layout, &grid.axes, bc)
         });
         let multigrid = std::array::from_fn(|c| {
             Multigrid::new(

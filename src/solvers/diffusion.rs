@@ -3,30 +3,40 @@
 //! $$A x = \sigma x - \sum_a \partial_a (k_a\, \partial_a x)$$
 //!
 //! on one staggered layout, with its multigrid hierarchy. Along axis $a$ the row of point $p$
-//! reads $\big[k^+_a (x_{p+1} - x_p) - k^-_a (x_p - x_{p-1})\big]/h_a^2$, where $k^\pm_a$ is the
-//! coefficient on the link between $p$ and its neighbour. A link lies halfway between its two
-//! points: on a node (cell face) between two cell-centred points, in a cell between two
+//! reads $\big[k^+_a (x_{p+1} - x_p)/\delta^+ - k^-_a (x_p - x_{p-1})/\delta^-\big]/\ell_p$
+//! ($[\dots]/h_a^2$ on a uniform axis), where $k^\pm_a$ is the coefficient on the link between
+//! $p$ and its neighbour, $\delta^\pm$ the distance to it and $\ell_p$ the point's control
+//! length (a cell's width, or a node's span between the centres on either side). A link lies
+//! between its two points: on a node (cell face) between two cell-centred points, in a cell between two
 //! node-centred ones. Boundary rows close the stencil as the viscous ghosts do: a no-slip wall
 //! half a cell away (`Dirichlet` on a cell-centred axis) has the odd ghost $x_0 = -x_1$, so the
 //! wall link adds $2k_w/h^2$ to the diagonal; a free-slip wall (`Neumann`) has no flux; a wall
 //! node (`Dirichlet` on a node-centred axis) is held at zero and is not an unknown; an outflow
 //! face's node (`Neumann` on a node-centred axis) is not an unknown either, and no flux passes
-//! between it and the last unknown. The matrix is
-//! symmetric, and positive definite for $\sigma > 0$ or with a Dirichlet side.
+//! between it and the last unknown. The rows are stored multiplied by the control volume $V_p$
+//! (relative to the first unknown's, exactly 1 on a uniform grid), which makes the matrix
+//! symmetric on a stretched grid too, and positive definite for $\sigma > 0$ or with a
+//! Dirichlet side; residuals and smoothing divide it out again, so the equation solved is the
+//! row above.
 //!
-//! Coarse levels are re-discretised with coarsened coefficients: along the link direction the
-//! fine links in series, combined harmonically with the weights of the restriction of the link's
-//! location (nodes $\tfrac14, \tfrac12, \tfrac14$, cells $\tfrac12, \tfrac12$), which is exact
-//! for a layered medium; across it the links in parallel, combined arithmetically. This keeps the
-//! coarse operators faithful at viscosity contrasts of $10^6$, where plain averaging lets the
-//! stiff regions short-circuit the soft ones. Smoothing is red-black Gauss–Seidel, its colour
-//! order reversed on the way up, so that a V-cycle from zero is a symmetric preconditioner.
+//! Coarse levels follow the hierarchy's semi-coarsening (`hierarchy`: on a stretched axis the
+//! core's cells pair first) and are re-discretised on their own coordinates with coarsened
+//! coefficients: along the link direction the fine links in series, combined harmonically with
+//! the weights of the restriction of the link's location (on a uniform axis nodes
+//! $\tfrac14, \tfrac12, \tfrac14$, cells $\tfrac12, \tfrac12$; on a stretched one the lengths
+//! they cover, [`coarsen`]), which is exact for a layered medium; across it the links in
+//! parallel, combined arithmetically. This keeps the coarse operators faithful at viscosity
+//! contrasts of $10^6$ on a uniform grid, where plain averaging lets the
+//! stiff regions short-circuit the soft ones (on a stretched grid not yet: a band of $10^6$ in
+//! the core that a coarse cell straddles makes the V-cycle diverge, the ignored test below).
+//! Smoothing is red-black Gauss–Seidel, its colour order reversed on the way up, so that a
+//! V-cycle from zero is a symmetric preconditioner.
 
-use super::hierarchy::coarsening_sequence;
+use super::hierarchy::{coarsening_sequence, AxisMerge};
 use super::multigrid::{MultigridOperator, SweepOrder, Window};
 use super::stencil::{apply_transfer, AxisBc};
 use super::transfer::{reached_by, span_within, AxisTransfer};
-use crate::grid::{uniform_axes, wrap_periodic, Centring, Field, Layout};
+use crate::grid::{wrap_periodic, AxisCoordinates, Centring, Field, Layout};
 use crate::parallel::{for_each_point, for_each_row, max_rows, sum_points, SharedMut};
 
 /// One level: the raw link coefficients and the assembled stencil.
@@ -35,14 +45,22 @@ struct Level {
     layout: Layout,
     /// Periodic axes of more than one point (the others drop out of the stencil).
     ghosts: Layout,
-    spacing: [f64; 3],
+    axes: [AxisCoordinates; 3],
+    /// Per axis and padded index, the metric factors $1/(\delta^\pm_i \ell_i)$ of the links to
+    /// the upper and lower neighbours (exactly $1/h^2$ on a uniform axis).
+    metric_plus: [Vec<f64>; 3],
+    metric_minus: [Vec<f64>; 3],
+    /// The control volume $V_p$ relative to the first unknown's, on a level with a stretched
+    /// axis (absent where it is 1 everywhere).
+    volume: Option<Field>,
     /// $k_a$ at the link locations along each axis.
     coefficients: [Field; 3],
     /// $k^+_a/h_a^2$ at each unknown (zero where the neighbour is not an unknown).
     plus: [Field; 3],
     diagonal: Field,
-    /// Axes halved on the way to the next coarser level.
-    halved_below: [bool; 3],
+    /// Axes merged on the way to the next coarser level, and how.
+    coarsened_below: [bool; 3],
+    merged_below: Option<[AxisMerge; 3]>,
     to_coarser: Option<[AxisTransfer; 3]>,
     /// Prolongation from the next coarser level, per axis: the coarse taps of each fine index
     /// (the second absent where the correction has one tap), and at every point the weight of
@@ -64,9 +82,11 @@ pub struct DiffusionOperator {
 }
 
 /// A dense Cholesky factor $L L^{\mathsf T}$ of the coarsest level's matrix, over its unknowns
-/// in linear-index order. The coarsest level has at most $7^3$ unknowns, and Gauss–Seidel alone
-/// cannot solve it when a stiff region is tied to the walls only by soft links (its slowest
-/// mode then converges at a rate $1 - k_\text{soft}/k_\text{stiff}$).
+/// in linear-index order. The coarsest level of a uniform grid has at most $7^3$ unknowns, and
+/// Gauss–Seidel alone cannot solve it when a stiff region is tied to the walls only by soft
+/// links (its slowest mode then converges at a rate $1 - k_\text{soft}/k_\text{stiff}$). A
+/// stretched grid's may hold more (its coarsening stops where nothing can be merged): above
+/// [`DENSE_UNKNOWNS`] it is swept instead.
 #[derive(Debug, Clone)]
 struct DenseCholesky {
     /// Linear indices of the unknowns.
@@ -75,9 +95,16 @@ struct DenseCholesky {
     lower: Vec<f64>,
 }
 
+/// The most unknowns the coarsest level is factored with (a 32 MB factor).
+const DENSE_UNKNOWNS: usize = 2000;
+
 impl DenseCholesky {
-    /// Factors the level's matrix; `None` if it is not positive definite.
+    /// Factors the level's (volume-weighted) matrix; `None` if it is not positive definite or
+    /// has more than [`DENSE_UNKNOWNS`] unknowns.
     fn new(level: &Level) -> Option<Self> {
+        if level.layout.unknowns() > DENSE_UNKNOWNS {
+            return None;
+        }
         let dims = level.diagonal.dims;
         let s = [1, dims[0], dims[0] * dims[1]];
         let mut points = Vec::new();
@@ -131,10 +158,16 @@ impl DenseCholesky {
         Some(DenseCholesky { points, lower: a })
     }
 
-    fn solve(&self, x: &mut Field, b: &Field) {
+    /// Solves the level's volume-weighted system for the right-hand side `b` of the unweighted
+    /// rows, with the level's control volumes `volume` (absent: all 1).
+    fn solve(&self, x: &mut Field, b: &Field, volume: Option<&Field>) {
         let m = self.points.len();
         let l = &self.lower;
-        let mut y: Vec<f64> = self.points.iter().map(|&n| b.data[n]).collect();
+        let mut y: Vec<f64> = self
+            .points
+            .iter()
+            .map(|&n| volume.map_or(b.data[n], |v| v.data[n] * b.data[n]))
+            .collect();
         for i in 0..m {
             for p in 0..i {
                 y[i] -= l[i * m + p] * y[p];
@@ -183,22 +216,75 @@ fn link_centring(centring: [Centring; 3], axis: usize) -> [Centring; 3] {
     link
 }
 
+/// The control length $\ell_i$ of the point at padded index `i` along `axis` (a cell's width, a
+/// node's span between the centres on either side) and the distance $\delta^+_i$ to its upper
+/// neighbour (a span between centres, a cell's width between nodes).
+fn length_and_distance(axis: &AxisCoordinates, centring: Centring, i: usize) -> (f64, f64) {
+    match centring {
+        Centring::Cell => (axis.width(i), axis.span(i)),
+        Centring::Node => (axis.span(i), axis.width((i + 1).min(axis.cells() + 1))),
+    }
+}
+
+/// The metric factor $1/(\delta\,\ell_i)$ of each padded point's link to its upper (`side` 1)
+/// or lower (`side` 0) neighbour: $1/h^2$, computed as such, on a uniform axis. The lower link
+/// of point $i$ spans $\delta^+_{i-1}$; at a no-slip wall half a cell from a centre that is the
+/// span to the mirrored ghost, twice the wall distance, which the wall weight 2 of the linear
+/// ghost then halves.
+fn link_metric(axis: &AxisCoordinates, centring: Centring, side: usize) -> Vec<f64> {
+    let n = axis.cells();
+    if axis.uniform {
+        let h = axis.width(1);
+        return vec![1.0 / (h * h); n + 2];
+    }
+    (0..n + 2)
+        .map(|i| {
+            let (length, _) = length_and_distance(axis, centring, i);
+            let neighbour = if side == 1 { i } else { i.max(1) - 1 };
+            let (_, distance) = length_and_distance(axis, centring, neighbour);
+            1.0 / (distance * length)
+        })
+        .collect()
+}
+
+/// The control volumes of a level's points relative to the first unknown's, or `None` when every
+/// axis is uniform (all 1).
+fn control_volumes(axes: &[AxisCoordinates; 3], layout: &Layout) -> Option<Field> {
+    if axes.iter().all(|a| a.uniform) {
+        return None;
+    }
+    let relative: [Vec<f64>; 3] = std::array::from_fn(|a| {
+        let n = axes[a].cells();
+        let length = |i: usize| length_and_distance(&axes[a], layout.centring[a], i).0;
+        let reference = length(layout.range[a].0);
+        (0..n + 2).map(|i| length(i) / reference).collect()
+    });
+    let mut volume = Field::zeros(layout.cells);
+    let dims = volume.dims;
+    for k in 0..dims[2] {
+        for j in 0..dims[1] {
+            for i in 0..dims[0] {
+                let n = volume.index(i, j, k);
+                volume.data[n] = relative[0][i] * relative[1][j] * relative[2][k];
+            }
+        }
+    }
+    Some(volume)
+}
+
 impl DiffusionOperator {
-    /// The hierarchy for `layout` with uniform cell sizes `spacing`; all coefficients zero.
-    /// (The coarsening of the coefficients pairs cells, so it needs an axis that is halved
-    /// whole: a uniform one.)
-    pub fn new(layout: Layout, spacing: [f64; 3], bc: [[AxisBc; 2]; 3]) -> Self {
-        let axes = uniform_axes(layout.cells, spacing);
-        let sequence = coarsening_sequence(&axes, layout.periodic);
+    /// The hierarchy for `layout` on the coordinates `axes` (uniform or stretched); all
+    /// coefficients zero.
+    pub fn new(layout: Layout, axes: &[AxisCoordinates; 3], bc: [[AxisBc; 2]; 3]) -> Self {
+        let sequence = coarsening_sequence(axes, layout.periodic);
         let count = sequence.len();
         let levels = (0..count)
             .map(|l| {
                 let geometry = &sequence[l];
                 let cells = geometry.cells();
-                let h = std::array::from_fn(|a| geometry.axes[a].width(1));
                 let level_layout = Layout::new(cells, layout.centring, layout.periodic);
                 let below = sequence.get(l + 1);
-                let halved_below: [bool; 3] = std::array::from_fn(|a| {
+                let coarsened_below: [bool; 3] = std::array::from_fn(|a| {
                     below.is_some_and(|coarse| coarse.merged_from_above[a].merges())
                 });
                 let zero = || std::array::from_fn(|_| Field::zeros(cells));
@@ -210,11 +296,19 @@ impl DiffusionOperator {
                         layout.centring,
                         std::array::from_fn(|a| layout.periodic[a] && cells[a] > 1),
                     ),
-                    spacing: h,
+                    metric_plus: std::array::from_fn(|a| {
+                        link_metric(&geometry.axes[a], layout.centring[a], 1)
+                    }),
+                    metric_minus: std::array::from_fn(|a| {
+                        link_metric(&geometry.axes[a], layout.centring[a], 0)
+                    }),
+                    volume: control_volumes(&geometry.axes, &level_layout),
+                    axes: geometry.axes.clone(),
                     coefficients: zero(),
                     plus: zero(),
                     diagonal: Field::zeros(cells),
-                    halved_below,
+                    coarsened_below,
+                    merged_below: below.map(|coarse| coarse.merged_from_above.clone()),
                     to_coarser: below.map(|coarse| {
                         std::array::from_fn(|a| {
                             AxisTransfer::new(
@@ -265,8 +359,8 @@ impl DiffusionOperator {
             .sum()
     }
 
-    /// $\max |x_p / A_{pp}|$ over the finest unknowns: a residual expressed as the correction a
-    /// Jacobi step would make.
+    /// $\max |x_p / A_{pp}|$ over the finest unknowns, $A_{pp}$ the unweighted row's diagonal: a
+    /// residual expressed as the correction a Jacobi step would make.
     pub fn max_scaled(&self, x: &Field) -> f64 {
         let level = &self.levels[0];
         let (lo, hi) = level.layout.range[0];
@@ -277,7 +371,10 @@ impl DiffusionOperator {
             |j, k| {
                 let row = x.index(0, j, k);
                 (row + lo..=row + hi)
-                    .map(|n| (x.data[n] / level.diagonal.data[n]).abs())
+                    .map(|n| match &level.volume {
+                        Some(volume) => (x.data[n] * volume.data[n] / level.diagonal.data[n]).abs(),
+                        None => (x.data[n] / level.diagonal.data[n]).abs(),
+                    })
                     .fold(0.0, f64::max)
             },
         )
@@ -300,8 +397,10 @@ impl DiffusionOperator {
                 let coarse = &mut coarse[0];
                 for a in 0..3 {
                     let link = link_centring(fine.layout.centring, a);
+                    let merges = fine.merged_below.as_ref().expect("a coarser level");
+                    let axes = [&fine.axes, &coarse.axes];
                     coarse.coefficients[a] =
-                        coarsen(&fine.coefficients[a], fine.halved_below, link, a, periodic);
+                        coarsen(&fine.coefficients[a], merges, axes, link, a, periodic);
                 }
             }
             let level = &mut self.levels[l];
@@ -367,6 +466,7 @@ impl DiffusionOperator {
         let xs = SharedMut::new(&mut x.data);
         let [px, py, pz] = [&lv.plus[0].data, &lv.plus[1].data, &lv.plus[2].data];
         let diagonal = &lv.diagonal.data;
+        let volume = lv.volume.as_ref().map(|v| v.data.as_slice());
         let [sx, sy, sz] = s;
         for_each_row(
             layout.rows_j(),
@@ -380,7 +480,11 @@ impl DiffusionOperator {
                     // SAFETY: n has `colour`, its six neighbours the other colour (periodic axes
                     // have even counts or drop out), and only `colour` points are written now.
                     unsafe {
-                        let sum = b.data[n]
+                        let source = match volume {
+                            Some(volume) => volume[n] * b.data[n],
+                            None => b.data[n],
+                        };
+                        let sum = source
                             + px[n] * xs.get(n + sx)
                             + px[n - sx] * xs.get(n - sx)
                             + py[n] * xs.get(n + sy)
@@ -396,13 +500,14 @@ impl DiffusionOperator {
     }
 
     /// The coarse indices and weights along `axis` of the correction at fine index `i` (linear
-    /// index `n`). Along a halved axis the weights make the prolonged correction piecewise
+    /// index `n`). Along a coarsened axis the weights make the prolonged correction piecewise
     /// linear in the *resistance* $\int dx/k$ between the two nearest coarse points, the exact
     /// interpolant of $\partial_a(k\,\partial_a e) = 0$: across a jump of $k$ the correction
     /// bends where the flux stays continuous, instead of leaking the soft side's slope into the
     /// stiff side (where linear interpolation leaves residuals $10^6$ times too large). For
-    /// constant $k$ these are the linear weights. A tap on a wall is dropped (zero correction),
-    /// a tap beyond a free-slip wall folds onto the near point.
+    /// constant $k$ these are the linear weights, in the real distances on a stretched axis. A
+    /// point whose cell was not merged is its own coarse point; a tap on a wall is dropped (zero
+    /// correction), a tap beyond a free-slip wall folds onto the near point.
     fn resistance_taps(
         &self,
         fine_level: usize,
@@ -412,12 +517,20 @@ impl DiffusionOperator {
     ) -> [(usize, f64); 2] {
         let lv = &self.levels[fine_level];
         let layout = &lv.layout;
-        if !lv.halved_below[axis] {
-            return [(i, 1.0), (i, 0.0)];
-        }
+        let merge = match &lv.merged_below {
+            Some(merges) if lv.coarsened_below[axis] => &merges[axis],
+            _ => return [(i, 1.0), (i, 0.0)],
+        };
+        let fine = &lv.axes[axis];
         let nf = layout.cells[axis];
-        let nc = nf / 2;
+        let nc = merge.first.len() - 2;
         let periodic = layout.periodic[axis];
+        // Merged pairs counted across a periodic seam by their images.
+        let count = |c: usize| match (periodic, c) {
+            (true, 0) => merge.count[nc],
+            (true, c) if c == nc + 1 => merge.count[1],
+            _ => merge.count[c],
+        };
         let k = &lv.coefficients[axis];
         let stride = k.stride(axis);
         // The link coefficient at padded link index `m` along the axis, for this point's row.
@@ -429,6 +542,27 @@ impl DiffusionOperator {
             };
             k.data[n - i * stride + m as usize * stride]
         };
+        // Distances inside fine cell `j` from its lower face to its centre and from its centre
+        // to its upper face, a span between centres and a cell's width: in units of the cell
+        // on a uniform axis (only their ratios count), so that uniform grids keep the weights
+        // they always had, bit for bit.
+        let uniform = fine.uniform;
+        let below_centre = |j: usize| {
+            if uniform {
+                0.5
+            } else {
+                fine.fraction(j) * fine.width(j)
+            }
+        };
+        let above_centre = |j: usize| {
+            if uniform {
+                0.5
+            } else {
+                (1.0 - fine.fraction(j)) * fine.width(j)
+            }
+        };
+        let span = |f: usize| if uniform { 1.0 } else { fine.span(f) };
+        let width = |j: usize| if uniform { 1.0 } else { fine.width(j) };
         let wrap = |c: usize| {
             if c == 0 {
                 nc
@@ -438,32 +572,49 @@ impl DiffusionOperator {
                 c
             }
         };
+        // The coarse cell holding fine cell i.
+        let c = merge.first.partition_point(|&f| f <= i).max(1) - 1;
         let i_s = i as isize;
         match layout.centring[axis] {
             Centring::Cell => {
-                let c = i.div_ceil(2);
-                let (r_near, r_far, far, side) = if i % 2 == 1 {
+                if count(c) == 1 {
+                    return [(c, 1.0), (c, 0.0)];
+                }
+                // A pair's coarse point is the face between its halves; the far coarse point is
+                // the next pair's middle face, or the centre of an unmerged neighbour.
+                let lower_half = i == merge.first[c];
+                let (r_near, r_far, far, side) = if lower_half {
+                    let beyond = if count(c - 1) == 2 {
+                        below_centre(i - 1) / link(i_s - 2)
+                    } else {
+                        0.0
+                    };
                     (
-                        0.5 / link(i_s),
-                        1.0 / link(i_s - 1) + 0.5 / link(i_s - 2),
+                        above_centre(i) / link(i_s),
+                        span(i - 1) / link(i_s - 1) + beyond,
                         c - 1,
                         0,
                     )
                 } else {
+                    let beyond = if count(c + 1) == 2 {
+                        above_centre(i + 1) / link(i_s + 1)
+                    } else {
+                        0.0
+                    };
                     (
-                        0.5 / link(i_s - 1),
-                        1.0 / link(i_s) + 0.5 / link(i_s + 1),
+                        below_centre(i) / link(i_s - 1),
+                        span(i) / link(i_s) + beyond,
                         c + 1,
                         1,
                     )
                 };
                 let beyond = !periodic && (far == 0 || far == nc + 1);
                 if beyond {
-                    // Only the wall half-link lies between the point and the wall.
+                    // Only the wall's part of the cell lies between the point and the wall.
                     let r_wall = if side == 0 {
-                        0.5 / link(i_s - 1)
+                        below_centre(i) / link(i_s - 1)
                     } else {
-                        0.5 / link(i_s)
+                        above_centre(i) / link(i_s)
                     };
                     return match self.bc[axis][side] {
                         AxisBc::Dirichlet => [(c, r_wall / (r_near + r_wall)), (c, 0.0)],
@@ -474,11 +625,12 @@ impl DiffusionOperator {
                 [(c, r_far / total), (wrap(far), r_near / total)]
             }
             Centring::Node => {
-                if i % 2 == 0 {
-                    return [(i / 2, 1.0), (i / 2, 0.0)];
+                // Fine node i is face i, the upper face of fine cell i.
+                if count(c) == 1 || i == merge.first[c] + 1 {
+                    return [(c, 1.0), (c, 0.0)];
                 }
-                let (left, right) = ((i - 1) / 2, i.div_ceil(2));
-                let (r_left, r_right) = (1.0 / link(i_s), 1.0 / link(i_s + 1));
+                let (left, right) = (c - 1, c);
+                let (r_left, r_right) = (width(i) / link(i_s), width(i + 1) / link(i_s + 1));
                 let total = r_left + r_right;
                 let mut taps = [(left, r_right / total), (right, r_left / total)];
                 for (tap, node) in taps.iter_mut().zip([left, right]) {
@@ -506,7 +658,8 @@ fn assemble_level(level: &mut Level, bc: &[[AxisBc; 2]; 3], sigma: f64) {
     let layout = level.layout;
     let dims = level.diagonal.dims;
     let s = [1, dims[0], dims[0] * dims[1]];
-    let inv_h2 = level.spacing.map(|h| 1.0 / (h * h));
+    let (metric_plus, metric_minus) = (&level.metric_plus, &level.metric_minus);
+    let volume = level.volume.as_ref();
     let active: [bool; 3] = std::array::from_fn(|a| !(layout.periodic[a] && layout.cells[a] == 1));
     let plus_out: [SharedMut; 3] = {
         let [p0, p1, p2] = &mut level.plus;
@@ -537,14 +690,22 @@ fn assemble_level(level: &mut Level, bc: &[[AxisBc; 2]; 3], sigma: f64) {
                     (Centring::Node, AxisBc::Neumann) => 0.0,
                     (Centring::Node, _) => 1.0,
                 };
-                diagonal += k_minus * inv_h2[a] * if boundary_minus { wall_weight(0) } else { 1.0 };
-                diagonal += k_plus * inv_h2[a] * if boundary_plus { wall_weight(1) } else { 1.0 };
+                let (m_plus, m_minus) = (metric_plus[a][index], metric_minus[a][index]);
+                diagonal += k_minus * m_minus * if boundary_minus { wall_weight(0) } else { 1.0 };
+                diagonal += k_plus * m_plus * if boundary_plus { wall_weight(1) } else { 1.0 };
                 if !boundary_plus {
-                    plus = k_plus * inv_h2[a];
+                    plus = k_plus * m_plus;
                 }
+            }
+            // The volume-weighted (symmetric) row: V_p times the row of the module doc.
+            if let Some(volume) = volume {
+                plus *= volume.data[n];
             }
             // SAFETY: every point is written by exactly one task.
             unsafe { plus_out[a].set(n, plus) };
+        }
+        if let Some(volume) = volume {
+            diagonal *= volume.data[n];
         }
         // SAFETY: as above.
         unsafe { diag_out.set(n, diagonal) };
@@ -554,34 +715,73 @@ fn assemble_level(level: &mut Level, bc: &[[AxisBc; 2]; 3], sigma: f64) {
     }
 }
 
-/// The coefficients of the next coarser level: along each halved axis $b$, restricted with the
+/// The coefficients of the next coarser level: along each merged axis $b$, restricted with the
 /// weights of the link location's centring, harmonically along the link direction `axis`,
-/// arithmetically across it.
+/// arithmetically across it. A coarse cell's links are its fine cells' in proportion to their
+/// widths. A coarse node's link spans the two coarse centres on either side; on a uniform axis
+/// halved whole its fine links are the coincident node's (½) and its neighbours' (¼ each),
+/// renormalised at a wall, and on a stretched axis each fine node's link counts with the length
+/// of its own span between fine centres that lies between the coarse centres (which is the
+/// same on a uniform axis). Series resistances and parallel conductances are both exact for
+/// a layered medium that way.
 fn coarsen(
     fine: &Field,
-    halved: [bool; 3],
+    merges: &[AxisMerge; 3],
+    [fine_axes, coarse_axes]: [&[AxisCoordinates; 3]; 2],
     link: [Centring; 3],
     axis: usize,
     periodic: [bool; 3],
 ) -> Field {
     let mut current = fine.clone();
-    for b in (0..3).filter(|&b| halved[b]) {
+    for b in (0..3).filter(|&b| merges[b].merges()) {
+        let (merge, coordinates, coarse_axis) = (&merges[b], &fine_axes[b], &coarse_axes[b]);
+        let uniform = coordinates.uniform && coarse_axis.uniform;
         let harmonic = b == axis;
         let nf = current.dims[b] - 2;
-        let nc = nf / 2;
+        let nc = merge.first.len() - 2;
         let mut cells: [usize; 3] = std::array::from_fn(|a| current.dims[a] - 2);
         cells[b] = nc;
         let mut next = Field::zeros(cells);
         let (fs, cs) = (current.stride(b), next.stride(b));
+        // Merged pairs counted across a periodic seam by their images.
+        let count = |c: usize| match (periodic[b], c) {
+            (true, 0) => merge.count[nc],
+            (true, c) if c == nc + 1 => merge.count[1],
+            _ => merge.count[c],
+        };
         // Taps (fine index, weight) of coarse index c along b, tabulated once per axis.
         let taps_of = |c: usize| -> Vec<(usize, f64)> {
             let candidates: Vec<(isize, f64)> = match link[b] {
-                Centring::Node => vec![
-                    (2 * c as isize - 1, 0.25),
-                    (2 * c as isize, 0.5),
-                    (2 * c as isize + 1, 0.25),
-                ],
-                Centring::Cell => vec![(2 * c as isize - 1, 0.5), (2 * c as isize, 0.5)],
+                Centring::Node if !uniform => {
+                    // The fine spans [centre f, centre f + 1] between the coarse centres.
+                    let (lower, upper) = (
+                        coarse_axis.centre(c),
+                        coarse_axis.centre((c + 1).min(nc + 1)),
+                    );
+                    let coincident = merge.first[c] + merge.count[c] - 1;
+                    (coincident.saturating_sub(1)..=(coincident + 1).min(nf + 1))
+                        .map(|f| {
+                            let from = coordinates.centre(f).max(lower);
+                            let to = coordinates.centre((f + 1).min(nf + 1)).min(upper);
+                            (f as isize, (to - from).max(0.0))
+                        })
+                        .filter(|&(_, w)| w > 0.0)
+                        .collect()
+                }
+                Centring::Node => {
+                    let coincident = (merge.first[c] + merge.count[c] - 1) as isize;
+                    let mut taps = vec![(coincident, 0.5)];
+                    if count(c) == 2 {
+                        taps.push((coincident - 1, 0.25));
+                    }
+                    if c <= nc && count(c + 1) == 2 {
+                        taps.push((coincident + 1, 0.25));
+                    }
+                    taps
+                }
+                Centring::Cell => (merge.first[c]..merge.first[c] + merge.count[c])
+                    .map(|i| (i as isize, coordinates.width(i)))
+                    .collect(),
             };
             let upper = if periodic[b] { nf + 1 } else { nf } as isize;
             let kept: Vec<(usize, f64)> = candidates
@@ -672,14 +872,22 @@ impl MultigridOperator for DiffusionOperator {
                 let [px, py, pz] = [&lv.plus[0].data, &lv.plus[1].data, &lv.plus[2].data];
                 let [sx, sy, sz] = s;
                 let d = &x.data;
+                let volume = lv.volume.as_ref().map(|v| v.data.as_slice());
                 for n in row + lo..=row + hi {
-                    let value = b.data[n] - lv.diagonal.data[n] * d[n]
+                    let source = match volume {
+                        Some(volume) => volume[n] * b.data[n],
+                        None => b.data[n],
+                    };
+                    let mut value = source - lv.diagonal.data[n] * d[n]
                         + px[n] * d[n + sx]
                         + px[n - sx] * d[n - sx]
                         + py[n] * d[n + sy]
                         + py[n - sy] * d[n - sy]
                         + pz[n] * d[n + sz]
                         + pz[n - sz] * d[n - sz];
+                    if let Some(volume) = volume {
+                        value /= volume[n];
+                    }
                     largest = largest.max(value.abs());
                     // SAFETY: each row task writes only its own row.
                     unsafe { rs.set(n, value) };
@@ -707,7 +915,7 @@ impl MultigridOperator for DiffusionOperator {
     fn solve_coarsest(&self, x: &mut Field, b: &Field) {
         let level = self.levels.len() - 1;
         if let Some(factor) = &self.coarsest {
-            factor.solve(x, b);
+            factor.solve(x, b, self.levels[level].volume.as_ref());
             wrap_periodic(x, &self.levels[level].ghosts);
             return;
         }
@@ -820,6 +1028,7 @@ impl MultigridOperator for DiffusionOperator {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::grid::uniform_axes;
     use crate::solvers::{Multigrid, MultigridSettings};
 
     /// V-cycle convergence factor on a cube of `n` cells, Dirichlet on y, periodic x and z,
@@ -831,18 +1040,31 @@ mod tests {
             [AxisBc::Dirichlet; 2],
             [AxisBc::Periodic; 2],
         ];
-        let h = 1.0 / n as f64;
-        let mut op = DiffusionOperator::new(layout, [h; 3], bc);
+        let axes = uniform_axes(layout.cells, [1.0 / n as f64; 3]);
+        factor_on(layout, &axes, bc, k, sigma)
+    }
+
+    /// V-cycle convergence factor of $\sigma x - \nabla\cdot(k\nabla x)$ on `layout` over
+    /// `axes`, with coefficient `k(y)` along every axis and a random right-hand side.
+    fn factor_on(
+        layout: Layout,
+        axes: &[AxisCoordinates; 3],
+        bc: [[AxisBc; 2]; 3],
+        k: impl Fn(f64) -> f64,
+        sigma: f64,
+    ) -> f64 {
+        let mut op = DiffusionOperator::new(layout, axes, bc);
+        let cells = layout.cells;
         for a in 0..3 {
+            // Links along a lie where the points' centring along a is flipped.
+            let link = link_centring(layout.centring, a);
             let field = op.coefficients_mut(a);
-            for kk in 0..n + 2 {
-                for j in 0..n + 2 {
-                    for i in 0..n + 2 {
-                        // Links along y lie on nodes (y = j h), the others at centres.
-                        let y = if a == 1 {
-                            j as f64 * h
-                        } else {
-                            (j as f64 - 0.5) * h
+            for kk in 0..cells[2] + 2 {
+                for j in 0..cells[1] + 2 {
+                    for i in 0..cells[0] + 2 {
+                        let y = match link[1] {
+                            Centring::Node => axes[1].face(j),
+                            Centring::Cell => axes[1].centre(j),
                         };
                         field.set(i, j, kk, k(y));
                     }
@@ -857,7 +1079,7 @@ mod tests {
                 ..MultigridSettings::default()
             },
         );
-        let mut b = Field::zeros([n; 3]);
+        let mut b = Field::zeros(cells);
         let mut seed = 12345u64;
         for v in b.data.iter_mut() {
             seed = seed
@@ -865,9 +1087,19 @@ mod tests {
                 .wrapping_add(1442695040888963407);
             *v = (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
         }
-        let mut x = Field::zeros([n; 3]);
+        let mut x = Field::zeros(cells);
         let stats = mg.solve(&op, &mut x, &mut b, 0.0);
         stats.convergence_factor()
+    }
+
+    /// A box of 32 cells per axis: a uniform core of 16 and 8 cells on either side growing by
+    /// 1.1 each, walls on every face; the `centring` of a velocity component's layout.
+    fn stretched_factor(centring: [Centring; 3], k: impl Fn(f64) -> f64) -> f64 {
+        let axis = AxisCoordinates::stretched(0.0, 1.0 / 16.0, 16, [8, 8], [1.1, 1.1], false);
+        let axes = [axis.clone(), axis.clone(), axis];
+        let layout = Layout::new([32; 3], centring, [false; 3]);
+        let bc = [[AxisBc::Dirichlet; 2]; 3];
+        factor_on(layout, &axes, bc, k, 0.0)
     }
 
     #[test]
@@ -881,5 +1113,66 @@ mod tests {
         let rho = factor(32, |y| if (y - 0.5).abs() < 0.25 { 1e6 } else { 1.0 }, 0.0);
         println!("layered 1e6 factor {rho}");
         assert!(rho < 0.25, "factor {rho}");
+    }
+
+    /// A layered coefficient $k(y)$, $1$ outside the band $|y - y_0| < 0.25$ and `contrast`
+    /// inside it.
+    fn band(centre: f64, contrast: f64) -> impl Fn(f64) -> f64 {
+        move |y| {
+            if (y - centre).abs() < 0.25 {
+                contrast
+            } else {
+                1.0
+            }
+        }
+    }
+
+    /// The centre of the stretched test box's uniform core (8 cells of 1.1-growth below it).
+    const CORE_CENTRE: f64 = 1.286;
+
+    /// The semi-coarsened hierarchy of a stretched grid (ratio 1.1) keeps the V-cycle factor of
+    /// a uniform grid with constant coefficients (0.088 on the uniform 32³ box with walls, for
+    /// both layouts), for the cell-centred layout and for a velocity component's (node-centred
+    /// along its own axis), and with a band of contrast 10² in the core. Measured: 0.102 and
+    /// 0.106; 0.119 and 0.119 with the band.
+    #[test]
+    fn stretched_grid_v_cycle_factor_matches_the_uniform_grids() {
+        let cell = [Centring::Cell; 3];
+        let face = [Centring::Cell, Centring::Node, Centring::Cell];
+        let figures = [
+            stretched_factor(cell, |_| 1.0),
+            stretched_factor(face, |_| 1.0),
+            stretched_factor(cell, band(CORE_CENTRE, 1e2)),
+            stretched_factor(face, band(CORE_CENTRE, 1e2)),
+        ];
+        println!(
+            "stretched factors: constant {:.3} {:.3}, band 1e2 in the core {:.3} {:.3}",
+            figures[0], figures[1], figures[2], figures[3]
+        );
+        assert!(figures.iter().all(|&f| f < 0.15), "{figures:?}");
+    }
+
+    /// At the contrast of the uniform grid's layered test, 10⁶, the stretched hierarchy is not
+    /// robust yet: a band in the core gives 4.2 (the V-cycle diverges) for the cell-centred
+    /// layout and 0.12 for the face layout; a band across the stretched cells 0.23 and 0.43.
+    /// The core's band is aligned with the coarse faces down to the level where a core cell of
+    /// 8 h merges with a stretched one of 9.1 h; the uniform grid's band misaligned at a coarse
+    /// level still gives 0.09–0.35.
+    #[test]
+    #[ignore = "not met yet (issue 21): the stretched multigrid of the variable-viscosity solve diverges at a contrast of 1e6 (docs/VALIDATION.md, stretched grids); 1 s: cargo test --release --lib stretched_grid_keeps -- --ignored"]
+    fn stretched_grid_keeps_the_v_cycle_factor_at_a_contrast_of_a_million() {
+        let cell = [Centring::Cell; 3];
+        let face = [Centring::Cell, Centring::Node, Centring::Cell];
+        let figures = [
+            stretched_factor(cell, band(CORE_CENTRE, 1e6)),
+            stretched_factor(face, band(CORE_CENTRE, 1e6)),
+            stretched_factor(cell, band(0.5, 1e6)),
+            stretched_factor(face, band(0.5, 1e6)),
+        ];
+        println!(
+            "stretched factors at 1e6: core {:.3} {:.3}, stretched cells {:.3} {:.3}",
+            figures[0], figures[1], figures[2], figures[3]
+        );
+        assert!(figures.iter().all(|&f| f < 0.25), "{figures:?}");
     }
 }

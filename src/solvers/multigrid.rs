@@ -523,7 +523,8 @@ mod tests {
 
     /// σ − ∇·(k∇) with σ = 20 and k varying by two decades from cell to cell.
     fn uneven_diffusion(layout: Layout, bc: [[AxisBc; 2]; 3]) -> DiffusionOperator {
-        let mut diffusion = DiffusionOperator::new(layout, [0.1; 3], bc);
+        let mut diffusion =
+            DiffusionOperator::new(layout, &uniform_axes(layout.cells, [0.1; 3]), bc);
         for a in 0..3 {
             let k = diffusion.coefficients_mut(a);
             for (n, value) in k.data.iter_mut().enumerate() {

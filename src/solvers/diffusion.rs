@@ -55,11 +55,11 @@ struct Level {
     volume: Option<Field>,
     /// $k_a$ at the link locations along each axis.
     coefficients: [Field; 3],
-    /// $k^+_a/h_a^2$ at each unknown (zero where the neighbour is not an unknown).
+    /// $V_p k^+_a/(\delta^+ \ell_p)$ at each unknown (zero where the neighbour is not an
+    /// unknown), and the diagonal likewise times $V_p$.
     plus: [Field; 3],
     diagonal: Field,
-    /// Axes merged on the way to the next coarser level, and how.
-    coarsened_below: [bool; 3],
+    /// How the cells of each axis are merged on the way to the next coarser level.
     merged_below: Option<[AxisMerge; 3]>,
     to_coarser: Option<[AxisTransfer; 3]>,
     /// Prolongation from the next coarser level, per axis: the coarse taps of each fine index
@@ -284,9 +284,6 @@ impl DiffusionOperator {
                 let cells = geometry.cells();
                 let level_layout = Layout::new(cells, layout.centring, layout.periodic);
                 let below = sequence.get(l + 1);
-                let coarsened_below: [bool; 3] = std::array::from_fn(|a| {
-                    below.is_some_and(|coarse| coarse.merged_from_above[a].merges())
-                });
                 let zero = || std::array::from_fn(|_| Field::zeros(cells));
                 let has_coarser = l + 1 < count;
                 Level {
@@ -307,7 +304,6 @@ impl DiffusionOperator {
                     coefficients: zero(),
                     plus: zero(),
                     diagonal: Field::zeros(cells),
-                    coarsened_below,
                     merged_below: below.map(|coarse| coarse.merged_from_above.clone()),
                     to_coarser: below.map(|coarse| {
                         std::array::from_fn(|a| {
@@ -518,7 +514,7 @@ impl DiffusionOperator {
         let lv = &self.levels[fine_level];
         let layout = &lv.layout;
         let merge = match &lv.merged_below {
-            Some(merges) if lv.coarsened_below[axis] => &merges[axis],
+            Some(merges) if merges[axis].merges() => &merges[axis],
             _ => return [(i, 1.0), (i, 0.0)],
         };
         let fine = &lv.axes[axis];

@@ -2,7 +2,10 @@
 //! never a panic (issue 2, "Bad input").
 
 mod common;
-use common::{rejected_with, settle, CONTACTS, SMALL_CAVITY, SMALL_SETTLING, SMALL_STREAM};
+use common::{
+    read_csv, rejected_with, settle, with_bingham_fluid, CONTACTS, SMALL_CAVITY, SMALL_SETTLING,
+    SMALL_STREAM,
+};
 
 /// (what is wrong, the TOML edit as (from, to) on the small cavity, text the message must name)
 const CASES: &[(&str, (&str, &str), &str)] = &[
@@ -580,6 +583,30 @@ fn a_stretched_cavity_runs() {
     );
 }
 
+/// A yield-stress fluid on a stretched grid (issue 21; validated by `hb_poiseuille_stretched`):
+/// the Bingham lid cavity on the stretched grid runs, every viscous solve converged.
+#[test]
+fn a_stretched_yield_stress_cavity_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("stretched.toml"),
+        with_bingham_fluid(&stretched_cavity()),
+    )
+    .unwrap();
+    let out = settle(&["run", "stretched.toml", "--out", "out"], dir.path());
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let (header, rows) = read_csv(&dir.path().join("out/timeseries.csv"));
+    let converged = header
+        .iter()
+        .position(|h| h == "viscous_converged")
+        .unwrap();
+    assert!(!rows.is_empty() && rows.iter().all(|row| row[converged] == 1.0));
+}
+
 /// (what is wrong, the edit on the stretched cavity, the key and rule named)
 const STRETCH_CASES: &[(&str, (&str, &str), &str)] = &[
     (
@@ -622,14 +649,6 @@ const STRETCH_CASES: &[(&str, (&str, &str), &str)] = &[
         ("lower = [0.3, 0.3, 0.0]\n", ""),
         "domain.core.lower",
     ),
-    (
-        "a yield-stress fluid",
-        (
-            "viscosity = 0.01",
-            "[fluid.rheology]\nmodel = \"bingham\"\nyield_stress = 0.1\nplastic_viscosity = 0.01\nregularisation = \"papanastasiou\"\nexponent = 100.0",
-        ),
-        "domain.core must be left out with a non-Newtonian [fluid.rheology]",
-    ),
 ];
 
 #[test]
@@ -671,13 +690,11 @@ fn a_sphere_whose_kernels_leave_the_core_exits_2() {
 #[test]
 fn the_stability_step_limit_with_a_yield_stress_fluid_exits_2() {
     let dir = tempfile::tempdir().unwrap();
-    let text = SMALL_CAVITY
-        .replacen("cfl = 0.5", "cfl = 0.5\nstep_limit = \"stability\"", 1)
-        .replacen(
-            "viscosity = 0.01",
-            "[fluid.rheology]\nmodel = \"bingham\"\nyield_stress = 0.1\nplastic_viscosity = 0.01\nregularisation = \"papanastasiou\"\nexponent = 100.0",
-            1,
-        );
+    let text = with_bingham_fluid(&SMALL_CAVITY.replacen(
+        "cfl = 0.5",
+        "cfl = 0.5\nstep_limit = \"stability\"",
+        1,
+    ));
     rejected_with(
         dir.path(),
         "yield_stability",

@@ -129,3 +129,12 @@ fn ghia_re1000_centreline() {
     assert!(outcome.measured < 0.02);
     check(outcome);
 }
+
+/// Taylor–Green vortex (VALIDATION.md §5.3) on the stretched grids through the coupled
+/// variable-viscosity solve (a power law of index 1): order ≥ 1.9 on 32² → 64², and within 1 %
+/// of the constant-viscosity solve's errors on the same grids.
+#[test]
+fn taylor_green_stretched_coupled() {
+    let outcome = verify::taylor_green_stretched_coupled();
+    check(outcome);
+}

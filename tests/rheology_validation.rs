@@ -143,3 +143,18 @@ fn hb_half_channel_with_a_free_slip_plane() {
         full.profile
     );
 }
+
+/// §5.1 on channel grids stretched towards the walls (half the cells in the core, growing by
+/// 1.049 at 32 cells across): the six Herschel–Bulkley cases within 1 % of u_plug, plug
+/// half-width within one cell.
+#[test]
+fn hb_poiseuille_stretched() {
+    check(verify::hb_poiseuille_stretched());
+}
+
+/// §5.1 with τ_y = 0 (power law, n = 0.5) on the stretched channels of 16, 32 and 64 cells
+/// across (ratios 1.1, 1.049, 1.024): observed order ≥ 1.9 on the finer refinement.
+#[test]
+fn power_law_poiseuille_stretched_order() {
+    check(verify::power_law_poiseuille_stretched_order());
+}

@@ -1,7 +1,7 @@
 //! A run's folder, exit statuses and failure handling (issue 2, "Outputs" and "health check").
 
 mod common;
-use common::{read_csv, settle, SMALL_CAVITY};
+use common::{read_csv, settle, with_bingham_fluid, SMALL_CAVITY};
 use settle::config::Case;
 
 #[test]
@@ -123,13 +123,8 @@ fn the_bundled_example_is_a_valid_case() {
 #[test]
 fn a_yield_stress_fluid_runs_with_an_outflow_face() {
     let dir = tempfile::tempdir().unwrap();
-    let case = SMALL_CAVITY
-        .replacen("x_max = \"wall\"", "x_max = \"outflow\"", 1)
-        .replacen(
-            "viscosity = 0.01",
-            "[fluid.rheology]\nmodel = \"bingham\"\nyield_stress = 0.1\nplastic_viscosity = 0.01\nregularisation = \"papanastasiou\"\nexponent = 100.0",
-            1,
-        );
+    let case =
+        with_bingham_fluid(&SMALL_CAVITY.replacen("x_max = \"wall\"", "x_max = \"outflow\"", 1));
     assert!(case.contains("outflow") && case.contains("bingham"));
     std::fs::write(dir.path().join("outflow.toml"), case).unwrap();
     let out = settle(&["run", "outflow.toml", "--out", "outflow"], dir.path());

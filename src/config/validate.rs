@@ -183,13 +183,6 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
             ))
         }
     };
-    if !grid.is_uniform() && rheology.constant_viscosity().is_none() {
-        return Err(ck.invalid(
-            "domain.core",
-            "be left out with a non-Newtonian [fluid.rheology]: the variable-viscosity solve runs on uniform grids only, for now",
-            "a stretched grid",
-        ));
-    }
     let gravity = ck.finite3("fluid.gravity", fluid.gravity.unwrap_or([0.0; 3]))?;
     let body_force = ck.finite3("fluid.body_force", fluid.body_force.unwrap_or([0.0; 3]))?;
 

@@ -5,7 +5,11 @@
 //!
 //! with $\mathbf D_h$ the discrete strain rate of `strain_rate` and $\nu$ at the centres (normal
 //! stresses) and edges (shear stresses). The row of $u_c$ is
-//! $\sigma u_c - \delta_c(2\nu D_{cc})/h_c - \sum_{a\ne c} \delta_a(2\nu D_{ca})/h_a$.
+//! $\sigma u_c - \delta_c(2\nu D_{cc})/s_c - \sum_{a\ne c} \delta_a(2\nu D_{ca})/w_a$, with $s_c$
+//! the span between the centres on either side of the node and $w_a$ the cell's width ($h$ on
+//! a uniform axis): the stresses' net flux through the control volume, divided by it. On a
+//! stretched grid the operator is therefore symmetric in the control-volume inner product
+//! (`grid::ControlVolumes`), not in the plain one, and conjugate gradients uses that product.
 //! The viscosity is lagged: it is evaluated once per step from $\tfrac12(u^n + u^{n-1})$, which
 //! makes the problem linear, symmetric and positive definite; a steady state satisfies the
 //! nonlinear law exactly. The average matters: the lagged-viscosity (Picard) map of a
@@ -45,14 +49,14 @@ use super::strain_rate::{StaggeredScalar, StrainRate};
 use super::ViscousResponse;
 use crate::grid::{
     extrapolate_outflow, fill_velocity_ghosts, fill_velocity_ghosts_with, wrap_periodic, Boundary,
-    Centring, Field, Grid, Layout, WallGhost,
+    Centring, ControlVolumes, Field, Grid, Layout, WallGhost,
 };
-use crate::parallel::{for_each_point, SharedMut};
+use crate::parallel::{for_each_indexed_point, SharedMut};
 use crate::rheology::{Rheology, ViscosityLaw};
 use crate::solvers::{
     bicgstab, conjugate_gradient, max_abs, symmetric_cycles_from_zero,
-    symmetric_cycles_from_zero_near, AxisBc, BiCgStabWork, DiffusionOperator, KrylovSystem,
-    KrylovWork, Multigrid, MultigridSettings, SolveStats, Window,
+    symmetric_cycles_from_zero_near, weighted_dot, AxisBc, BiCgStabWork, DiffusionOperator,
+    KrylovSystem, KrylovWork, Multigrid, MultigridSettings, SolveStats, Window,
 };
 
 /// Operators, preconditioners and work arrays of the coupled solve.
@@ -63,6 +67,8 @@ pub struct CoupledViscous {
     /// The grid with every wall at rest: the ghosts of a correction.
     homogeneous: Grid,
     layouts: [Layout; 3],
+    /// The unknowns' control volumes on a stretched grid: CG's inner product.
+    volumes: Option<ControlVolumes>,
     strain: StrainRate,
     /// $2\nu = 2\mu/\rho$ at centres and edges [m²/s].
     twice_nu: StaggeredScalar,
@@ -152,6 +158,7 @@ impl CoupledViscous {
             density,
             homogeneous,
             layouts,
+            volumes: ControlVolumes::of_velocity(grid),
             strain: StrainRate::new(grid),
             twice_nu: StaggeredScalar::new(grid),
             preconditioners,
@@ -165,6 +172,7 @@ impl CoupledViscous {
 
     pub fn bytes(&self) -> usize {
         self.strain.bytes()
+            + self.volumes.as_ref().map_or(0, ControlVolumes::bytes)
             + self.twice_nu.bytes()
             + self
                 .preconditioners
@@ -270,6 +278,7 @@ impl CoupledViscous {
         let mut system = CoupledSystem {
             grid: &self.homogeneous,
             layouts: &self.layouts,
+            volumes: self.volumes.as_ref(),
             strain: &mut self.strain,
             twice_nu: &self.twice_nu,
             sigma,
@@ -331,7 +340,7 @@ fn apply_operator(
     }
     let dims = v[0].dims;
     let s = [1, dims[0], dims[0] * dims[1]];
-    let inv_h = grid.spacing.map(|h| 1.0 / h);
+    let axes = &grid.axes;
     for c in 0..3 {
         let (u, normal) = (&v[c].data, &strain.normal[c].data);
         let shears: [(usize, &[f64]); 2] = {
@@ -339,10 +348,12 @@ fn apply_operator(
             others.map(|a| (a, strain.shear[3 - a - c].data.as_slice()))
         };
         let os = SharedMut::new(&mut out[c].data);
-        for_each_point(dims, layouts[c].range, |n| {
-            let mut divergence = (normal[n + s[c]] - normal[n]) * inv_h[c];
+        // Divided by the control lengths: the span across the node along c, the widths of the
+        // cell along the others.
+        for_each_indexed_point(dims, layouts[c].range, |n, index| {
+            let mut divergence = (normal[n + s[c]] - normal[n]) * axes[c].inverse_span(index[c]);
             for (a, shear) in shears {
-                divergence += (shear[n] - shear[n - s[a]]) * inv_h[a];
+                divergence += (shear[n] - shear[n - s[a]]) * axes[a].inverse_width(index[a]);
             }
             // SAFETY: every point is written by exactly one task.
             unsafe { os.set(n, sigma * u[n] - divergence) };
@@ -354,6 +365,7 @@ fn apply_operator(
 struct CoupledSystem<'a> {
     grid: &'a Grid,
     layouts: &'a [Layout; 3],
+    volumes: Option<&'a ControlVolumes>,
     strain: &'a mut StrainRate,
     twice_nu: &'a StaggeredScalar,
     sigma: f64,
@@ -385,6 +397,10 @@ impl KrylovSystem for CoupledSystem<'_> {
             .zip(r)
             .map(|(p, r)| p.max_scaled(r))
             .fold(0.0, f64::max)
+    }
+
+    fn inner(&self, a: &[Field; 3], b: &[Field; 3]) -> f64 {
+        weighted_dot(self.layouts, self.volumes, a, b)
     }
 
     fn precondition(&mut self, r: &[Field; 3], z: &mut [Field; 3]) {

@@ -27,6 +27,8 @@
 //!
 //! A uniform axis keeps the positions $x_0 + i h$ of the uniform grid bit for bit.
 
+use super::Centring;
+
 /// The coordinates of one axis, by padded index.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AxisCoordinates {
@@ -193,6 +195,16 @@ impl AxisCoordinates {
     #[inline(always)]
     pub fn inverse_span(&self, f: usize) -> f64 {
         self.inverse_spans[f]
+    }
+
+    /// The control length of the point at padded index `i` with the given centring: a cell's
+    /// width, or a node's span between the centres on either side.
+    #[inline(always)]
+    pub fn control_length(&self, centring: Centring, i: usize) -> f64 {
+        match centring {
+            Centring::Cell => self.widths[i],
+            Centring::Node => self.spans[i],
+        }
     }
 
     /// All padded spans.

@@ -14,6 +14,7 @@
 
 mod adjacent;
 mod boundary;
+mod control_volumes;
 mod coordinates;
 mod field;
 mod ghosts;
@@ -21,6 +22,7 @@ mod staggering;
 
 pub use adjacent::adjacent_cells;
 pub use boundary::{Boundary, BoundaryKind};
+pub use control_volumes::ControlVolumes;
 pub use coordinates::{geometric_ratio, geometric_widths, AxisCoordinates};
 pub use field::Field;
 pub use ghosts::{

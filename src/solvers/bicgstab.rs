@@ -13,7 +13,7 @@
 //! viscous operator with an outflow face), where CG has no guarantee. Convergence is judged in
 //! the system's norm after each half-step, as in `conjugate_gradient`.
 
-use super::krylov::{combine, dot, initial_stats, KrylovSystem};
+use super::krylov::{combine, initial_stats, KrylovSystem};
 use super::multigrid::SolveStats;
 use crate::grid::Field;
 
@@ -87,7 +87,7 @@ pub fn bicgstab(
     combine(&layouts, 0.0, residual, 0.0, v);
     let (mut rho_previous, mut alpha, mut omega) = (1.0, 1.0, 1.0);
     while stats.cycles < max_iterations {
-        let rho = dot(&layouts, shadow, residual);
+        let rho = system.inner(shadow, residual);
         if !(rho.is_finite() && rho != 0.0) {
             break;
         }
@@ -96,7 +96,7 @@ pub fn bicgstab(
         combine(&layouts, 1.0, residual, beta, p);
         system.precondition(p, preconditioned_p);
         system.apply(preconditioned_p, v);
-        let projection = dot(&layouts, shadow, v);
+        let projection = system.inner(shadow, v);
         if !(projection.is_finite() && projection != 0.0) {
             break;
         }
@@ -111,11 +111,11 @@ pub fn bicgstab(
         }
         system.precondition(residual, preconditioned_s);
         system.apply(preconditioned_s, t);
-        let t_squared = dot(&layouts, t, t);
+        let t_squared = system.inner(t, t);
         if !(t_squared.is_finite() && t_squared > 0.0) {
             break;
         }
-        omega = dot(&layouts, t, residual) / t_squared;
+        omega = system.inner(t, residual) / t_squared;
         if omega == 0.0 {
             break;
         }

@@ -10,7 +10,7 @@
 //! nearly symmetric (its coarsest solve is iterative). Convergence is judged in the max norm of
 //! the residual, or in a norm the system chooses.
 
-use super::krylov::{combine, dot, initial_stats, KrylovSystem};
+use super::krylov::{combine, initial_stats, KrylovSystem};
 use super::multigrid::SolveStats;
 use crate::grid::Field;
 
@@ -62,10 +62,10 @@ pub fn conjugate_gradient(
     let KrylovWork { z, p, q } = work;
     system.precondition(residual, z);
     combine(&layouts, 1.0, z, 0.0, p);
-    let mut rho = dot(&layouts, residual, z);
+    let mut rho = system.inner(residual, z);
     while stats.cycles < max_iterations {
         system.apply(p, q);
-        let curvature = dot(&layouts, p, q);
+        let curvature = system.inner(p, q);
         if !(curvature > 0.0 && rho.is_finite()) {
             break;
         }
@@ -80,8 +80,8 @@ pub fn conjugate_gradient(
         }
         system.precondition(residual, z);
         // r_{k+1} - r_k = -α q.
-        let beta = -alpha * dot(&layouts, z, q) / rho;
-        rho = dot(&layouts, residual, z);
+        let beta = -alpha * system.inner(z, q) / rho;
+        rho = system.inner(residual, z);
         if rho.is_nan() || rho <= 0.0 {
             // Round-off has used up the iteration (r·M⁻¹r must be positive): stop, unconverged.
             break;

@@ -225,10 +225,11 @@ fn link_centring(centring: [Centring; 3], axis: usize) -> [Centring; 3] {
 /// node's span between the centres on either side) and the distance $\delta^+_i$ to its upper
 /// neighbour (a span between centres, a cell's width between nodes).
 fn length_and_distance(axis: &AxisCoordinates, centring: Centring, i: usize) -> (f64, f64) {
-    match centring {
-        Centring::Cell => (axis.width(i), axis.span(i)),
-        Centring::Node => (axis.span(i), axis.width((i + 1).min(axis.cells() + 1))),
-    }
+    let distance = match centring {
+        Centring::Cell => axis.span(i),
+        Centring::Node => axis.width((i + 1).min(axis.cells() + 1)),
+    };
+    (axis.control_length(centring, i), distance)
 }
 
 /// The metric factor $1/(\delta\,\ell_i)$ of each padded point's link to its upper (`side` 1)

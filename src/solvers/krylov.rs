@@ -5,12 +5,14 @@
 //! $$\mathbf a\cdot\mathbf b = \sum_{c=1}^{3}\sum_{n \in \text{unknowns}_c} a_{c,n} b_{c,n},
 //!   \qquad \mathbf y \leftarrow a\mathbf x + b\mathbf y.$$
 //!
-//! Dot products are summed row by row in a fixed order, so the iterates do not depend on the
-//! thread count.
+//! On a stretched grid the product is weighted by the control volumes,
+//! $\sum_c \sum_n V_{c,n} a_{c,n} b_{c,n}$ (`grid::ControlVolumes`): the inner product in which
+//! the grid's operators are self-adjoint. Dot products are summed row by row in a fixed order,
+//! so the iterates do not depend on the thread count.
 
 use super::multigrid::SolveStats;
-use crate::grid::{Field, Layout};
-use crate::parallel::{for_each_point, max_rows, sum_points, SharedMut};
+use crate::grid::{ControlVolumes, Field, Layout};
+use crate::parallel::{for_each_point, max_rows, sum_points, sum_rows, SharedMut};
 
 /// The operator and preconditioner of a Krylov solve on three fields.
 pub trait KrylovSystem {
@@ -24,6 +26,11 @@ pub trait KrylovSystem {
     fn norm(&self, r: &[Field; 3]) -> f64 {
         max_abs(self.layouts(), r)
     }
+    /// The inner product the operator is self-adjoint in (the plain one unless the system says
+    /// otherwise).
+    fn inner(&self, a: &[Field; 3], b: &[Field; 3]) -> f64 {
+        dot(self.layouts(), a, b)
+    }
 }
 
 pub(super) fn dot(layouts: &[Layout; 3], a: &[Field; 3], b: &[Field; 3]) -> f64 {
@@ -31,6 +38,38 @@ pub(super) fn dot(layouts: &[Layout; 3], a: &[Field; 3], b: &[Field; 3]) -> f64 
         .map(|c| {
             let (x, y) = (&a[c].data, &b[c].data);
             sum_points(a[c].dims, layouts[c].range, |n| x[n] * y[n])
+        })
+        .sum()
+}
+
+/// $\sum_c \sum_n V_{c,n} a_{c,n} b_{c,n}$ over the unknowns ($V = 1$ where `volumes` is
+/// absent).
+pub fn weighted_dot(
+    layouts: &[Layout; 3],
+    volumes: Option<&ControlVolumes>,
+    a: &[Field; 3],
+    b: &[Field; 3],
+) -> f64 {
+    let Some(volumes) = volumes else {
+        return dot(layouts, a, b);
+    };
+    (0..3)
+        .map(|c| {
+            let (x, y, layout) = (&a[c], &b[c].data, &layouts[c]);
+            let along_x = volumes.lengths(c, 0);
+            let (lo, hi) = layout.range[0];
+            sum_rows(
+                layout.rows_j(),
+                layout.rows_k(),
+                layout.unknowns(),
+                |j, k| {
+                    let row = x.index(0, j, k);
+                    let sum: f64 = (lo..=hi)
+                        .map(|i| along_x[i] * x.data[row + i] * y[row + i])
+                        .sum();
+                    volumes.row_weight(c, j, k) * sum
+                },
+            )
         })
         .sum()
 }

@@ -25,7 +25,7 @@ pub use conjugate_gradient::{conjugate_gradient, KrylovWork};
 pub use diffusion::DiffusionOperator;
 pub use gmres::{gmres, GmresSettings, GmresStats};
 pub use hierarchy::{coarsening_sequence, AxisMerge, LevelGeometry};
-pub use krylov::{max_abs, KrylovSystem};
+pub use krylov::{max_abs, weighted_dot, KrylovSystem};
 pub use multigrid::{
     symmetric_cycles_from_zero, symmetric_cycles_from_zero_near, Multigrid, MultigridOperator,
     MultigridSettings, SolveStats, SweepOrder, Window,

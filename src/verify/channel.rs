@@ -45,13 +45,14 @@ fn uniform_channel(channel: &Channel) -> Grid {
     )
 }
 
-/// The channel grid of `n` cells across, stretched towards both walls: $n/2$ core cells in the
-/// middle and $n/4$ on each side growing by $1.1^{16/n}$ (the refinement of one smooth mapping).
-fn stretched_channel(channel: &Channel, n: usize) -> Grid {
+/// The channel grid of `n` cells across `height`, stretched towards both walls: $n/2$ core
+/// cells in the middle and $n/4$ on each side growing by $1.1^{16/n}$ (the refinement of one
+/// smooth mapping); a wall at rest below, `top` above, periodic in x (4 cells) and z (1).
+pub(super) fn stretched_channel(n: usize, height: f64, top: Boundary) -> Grid {
     let ratio = 1.1f64.powf(16.0 / n as f64);
     let (core, side) = (n / 2, n / 4);
     let growth: f64 = (1..=side).map(|m| ratio.powi(m as i32)).sum();
-    let h = 1.0 / (core as f64 + 2.0 * growth);
+    let h = height / (core as f64 + 2.0 * growth);
     let wall = Boundary::Wall { velocity: [0.0; 3] };
     Grid::from_axes(
         [
@@ -61,7 +62,7 @@ fn stretched_channel(channel: &Channel, n: usize) -> Grid {
         ],
         [
             [Boundary::Periodic; 2],
-            [wall, channel.top],
+            [wall, top],
             [Boundary::Periodic; 2],
         ],
     )
@@ -173,7 +174,7 @@ fn couette() -> Channel {
 
 /// The steady errors of `channel` on the stretched grids of 16, 32 and 64 cells across.
 fn stretched_errors(channel: &Channel) -> [f64; 3] {
-    [16usize, 32, 64].map(|n| steady_error(channel, stretched_channel(channel, n)).0)
+    [16usize, 32, 64].map(|n| steady_error(channel, stretched_channel(n, 1.0, channel.top)).0)
 }
 
 /// Plane Poiseuille flow on channel grids stretched towards the walls (ratio 1.1 at 16 cells):

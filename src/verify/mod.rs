@@ -31,7 +31,8 @@ pub use settling::{
     TEN_CATE_E4,
 };
 pub use taylor_green::{
-    taylor_green_spatial_order, taylor_green_stretched_order, taylor_green_temporal_order,
+    taylor_green_spatial_order, taylor_green_stretched_coupled, taylor_green_stretched_order,
+    taylor_green_temporal_order,
 };
 pub use unbounded_sphere::{
     clift_grace_weber_unbounded, observed_order, oseen_unbounded_re01, unbounded_sphere_resolution,
@@ -46,7 +47,8 @@ pub use wall_rebound::{
 pub use yield_stress::{
     bingham_arrest_and_startup, bingham_contrast_1e6, bingham_couette_linear, hb_poiseuille,
     hb_poiseuille_flow_rate, hb_poiseuille_plug_width, hb_poiseuille_profile,
-    hb_regularisation_error, power_law_poiseuille_order, steady_channel, HbErrors, HbPoiseuille,
+    hb_poiseuille_stretched, hb_regularisation_error, power_law_poiseuille_order,
+    power_law_poiseuille_stretched_order, steady_channel, HbErrors, HbPoiseuille,
 };
 
 pub use zick_homsy::{
@@ -153,6 +155,12 @@ pub fn registry() -> Vec<Case> {
             run: taylor_green_stretched_order,
         },
         Case {
+            name: "taylor_green_stretched_coupled",
+            quick: true,
+            summary: "Taylor–Green vortex on the stretched grids through the coupled variable-viscosity solve: order 32² → 64² (≥ 1.9), within 1 % of the constant-viscosity solve",
+            run: taylor_green_stretched_coupled,
+        },
+        Case {
             name: "taylor_green_temporal_order",
             quick: true,
             summary: "Taylor–Green vortex, observed temporal order, Δt halved 3 times (≥ 1.8)",
@@ -211,6 +219,18 @@ pub fn registry() -> Vec<Case> {
             quick: true,
             summary: "power-law (n = 0.5) Poiseuille, observed order 32 → 128 cells (≥ 1.8)",
             run: power_law_poiseuille_order,
+        },
+        Case {
+            name: "hb_poiseuille_stretched",
+            quick: true,
+            summary: "HB plane Poiseuille, the six cases on channels stretched towards the walls, 32 cells across (≤ 1 %, plug within one cell)",
+            run: hb_poiseuille_stretched,
+        },
+        Case {
+            name: "power_law_poiseuille_stretched_order",
+            quick: true,
+            summary: "power-law (n = 0.5) Poiseuille on channels stretched towards the walls, observed order 32 → 64 cells (≥ 1.9)",
+            run: power_law_poiseuille_stretched_order,
         },
         Case {
             name: "bingham_couette_linear",

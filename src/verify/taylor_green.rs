@@ -18,7 +18,7 @@
 use super::Outcome;
 use crate::fluid::{FluidProperties, FluidSolver, FluidState, SolverSettings};
 use crate::grid::{AxisCoordinates, Boundary, Field, Grid};
-use crate::rheology::Rheology;
+use crate::rheology::{PowerLaw, Rheology};
 use std::f64::consts::PI;
 use std::time::Instant;
 
@@ -75,12 +75,20 @@ fn exact_velocity(grid: &Grid, t: f64, velocity: &mut [Field; 3]) {
     }
 }
 
+/// The Newtonian fluid of the vortex, solved by the constant-viscosity viscous solve.
+const NEWTONIAN: Rheology = Rheology::Newtonian { viscosity: NU };
+
+/// The same fluid as a power law of index 1, which takes the coupled variable-viscosity solve.
+fn coupled_newtonian() -> Rheology {
+    Rheology::PowerLaw(PowerLaw::new(NU, 1.0, 1e-8).expect("valid power law"))
+}
+
 /// Runs to `T_END` with `steps` steps on `grid` and returns the final velocity.
-fn run(grid: Grid, steps: usize) -> [Field; 3] {
+fn run(grid: Grid, steps: usize, rheology: Rheology) -> [Field; 3] {
     let n = grid.cells[0];
     let props = FluidProperties {
         density: 1.0,
-        rheology: Rheology::Newtonian { viscosity: NU },
+        rheology,
         acceleration: [0.0; 3],
     };
     let tolerances = SolverSettings {
@@ -149,13 +157,13 @@ fn order_outcome(
 
 /// The max-norm errors at t = 1 on the grids `make(n)` for n = 16, 32, 64, with Δt a quarter of
 /// the core's spacing (CFL 0.5 in 2-D).
-fn spatial_errors(make: fn(usize) -> Grid) -> [f64; 3] {
+fn spatial_errors(make: fn(usize) -> Grid, rheology: Rheology) -> [f64; 3] {
     [16usize, 32, 64].map(|n| {
         let grid = make(n);
         let steps = (T_END / (0.25 * grid.spacing[0])).ceil() as usize;
         let mut exact: [Field; 3] = std::array::from_fn(|_| Field::zeros([n, n, DEPTH]));
         exact_velocity(&grid, T_END, &mut exact);
-        let numerical = run(grid, steps);
+        let numerical = run(grid, steps, rheology);
         max_difference(n, &numerical, &exact)
     })
 }
@@ -163,7 +171,7 @@ fn spatial_errors(make: fn(usize) -> Grid) -> [f64; 3] {
 /// Observed spatial order, min over the two refinements 16→32→64.
 pub fn taylor_green_spatial_order() -> Outcome {
     let start = Instant::now();
-    let errors = spatial_errors(grid);
+    let errors = spatial_errors(grid, NEWTONIAN);
     let orders: Vec<f64> = errors.windows(2).map(|e| (e[0] / e[1]).log2()).collect();
     let detail = format!(
         "max-norm errors (16², 32², 64²): {:.3e} {:.3e} {:.3e}; orders {:.3} {:.3}",
@@ -184,8 +192,8 @@ pub fn taylor_green_spatial_order() -> Outcome {
 /// core's spacing and at the widest cell's in the detail (module doc).
 pub fn taylor_green_stretched_order() -> Outcome {
     let start = Instant::now();
-    let errors = spatial_errors(stretched_grid);
-    let uniform = spatial_errors(grid);
+    let errors = spatial_errors(stretched_grid, NEWTONIAN);
+    let uniform = spatial_errors(grid, NEWTONIAN);
     let orders: Vec<f64> = errors.windows(2).map(|e| (e[0] / e[1]).log2()).collect();
     // The stretched error over the uniform one at the spacing `width`, from the uniform h² law.
     let against = |width: fn(&Grid) -> f64| -> Vec<f64> {
@@ -231,13 +239,44 @@ pub fn taylor_green_stretched_order() -> Outcome {
     )
 }
 
+/// The stretched family through the coupled variable-viscosity solve (a power law of index 1):
+/// observed order on 32² → 64², and the errors against the constant-viscosity solve's on the
+/// same grids, which discretise the same operator (on a divergence-free MAC field
+/// $\nabla_h\cdot\nabla_h\mathbf u^{\mathsf T} = \nabla_h(\nabla_h\cdot\mathbf u)$, stretched or not,
+/// because every difference acts along one axis with that axis's own metric).
+pub fn taylor_green_stretched_coupled() -> Outcome {
+    let start = Instant::now();
+    let errors = spatial_errors(stretched_grid, coupled_newtonian());
+    let newtonian = spatial_errors(stretched_grid, NEWTONIAN);
+    let orders: Vec<f64> = errors.windows(2).map(|e| (e[0] / e[1]).log2()).collect();
+    let deviation = errors
+        .iter()
+        .zip(&newtonian)
+        .map(|(c, n)| (c / n - 1.0).abs())
+        .fold(0.0, f64::max);
+    let detail = format!(
+        "coupled solve, max-norm errors (16², 32², 64²): {:.4e} {:.4e} {:.4e}; orders {:.3} {:.3}; constant-viscosity solve {:.4e} {:.4e} {:.4e}, largest relative difference {deviation:.2e}",
+        errors[0], errors[1], errors[2], orders[0], orders[1], newtonian[0], newtonian[1], newtonian[2]
+    );
+    let mut outcome = order_outcome(
+        "taylor_green_stretched_coupled",
+        "observed spatial order through the coupled variable-viscosity solve on grids stretched along x and y, refinement 32² → 64², errors within 1 % of the constant-viscosity solve's",
+        &orders[1..],
+        1.9,
+        detail,
+        start,
+    );
+    outcome.passed &= deviation <= 0.01;
+    outcome
+}
+
 /// Observed temporal order on 32², Δt = 1/20, 1/40, 1/80, 1/160.
 pub fn taylor_green_temporal_order() -> Outcome {
     let start = Instant::now();
     let n = 32;
     let solutions: Vec<[Field; 3]> = [20usize, 40, 80, 160]
         .iter()
-        .map(|&s| run(grid(n), s))
+        .map(|&s| run(grid(n), s, NEWTONIAN))
         .collect();
     let differences: Vec<f64> = solutions
         .windows(2)

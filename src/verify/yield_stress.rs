@@ -69,6 +69,18 @@ pub fn steady_channel(
             [Boundary::Periodic; 2],
         ],
     );
+    steady_channel_on(grid, rheology, force, dt, steady, max_steps)
+}
+
+/// [`steady_channel`] on a given channel grid (walls across y, periodic in x and z).
+pub fn steady_channel_on(
+    grid: Grid,
+    rheology: Rheology,
+    force: f64,
+    dt: f64,
+    steady: f64,
+    max_steps: u64,
+) -> ChannelRun {
     let props = FluidProperties {
         density: 1.0,
         rheology,
@@ -151,6 +163,23 @@ pub fn hb_poiseuille(
     regularisation: Regularisation,
     cells: usize,
 ) -> HbErrors {
+    let h = 2.0 / cells as f64;
+    let wall = Boundary::Wall { velocity: [0.0; 3] };
+    let grid = Grid::uniform(
+        [4, cells, 1],
+        [h; 3],
+        [0.0; 3],
+        [[Boundary::Periodic; 2], [wall; 2], [Boundary::Periodic; 2]],
+    );
+    hb_poiseuille_on(exact, regularisation, grid)
+}
+
+/// Runs HB Poiseuille on a channel grid across $0 \le y \le 2$, uniform or stretched.
+pub fn hb_poiseuille_on(
+    exact: HbPoiseuille,
+    regularisation: Regularisation,
+    grid: Grid,
+) -> HbErrors {
     let law = HerschelBulkley::new(
         exact.yield_stress,
         exact.consistency,
@@ -159,41 +188,43 @@ pub fn hb_poiseuille(
     )
     .expect("valid HB parameters");
     let u_plug = exact.velocity(0.0);
-    let run = steady_channel(
+    let run = steady_channel_on(
+        grid,
         Rheology::HerschelBulkley(law),
-        [4, cells, 1],
-        2.0,
-        Boundary::Wall { velocity: [0.0; 3] },
         1.0,
         HB_DT,
         1e-9 * u_plug,
         20_000,
     );
     let grid = &run.grid;
-    let h = grid.spacing[1];
+    let cells = grid.cells[1];
     let (mut profile, mut flow) = (0.0f64, 0.0);
-    let mut unyielded = 0usize;
+    let (mut plug_width, mut plug_cell) = (0.0, 0.0f64);
     let (_, stress) = column_shear_stress(&run, &Rheology::HerschelBulkley(law));
     for j in 1..=cells {
         let eta = grid.centre(1, j) - 1.0;
         let u = run.state.velocity[0].at(1, j, 1);
+        let width = grid.axes[1].width(j);
         profile = profile.max((u - exact.velocity(eta)).abs() / u_plug);
-        flow += u * h;
+        flow += u * width;
         if stress[j - 1] <= exact.yield_stress {
-            unyielded += 1;
+            plug_width += width;
+            plug_cell = plug_cell.max(width);
         }
     }
     let mid = cells / 2;
     let u_centre =
         0.5 * (run.state.velocity[0].at(1, mid, 1) + run.state.velocity[0].at(1, mid + 1, 1));
     let centre = (u_centre - u_plug) / u_plug;
-    let plug_half_width = 0.5 * unyielded as f64 * h;
+    let plug_half_width = 0.5 * plug_width;
     HbErrors {
         profile,
         flow_rate: (flow - exact.flow_rate()).abs() / exact.flow_rate(),
         centre,
         plug_half_width,
-        plug_error_cells: (plug_half_width - exact.yield_stress).abs() / h,
+        // In the plug's widest cells (its edge's, on a grid stretched towards the walls).
+        plug_error_cells: (plug_half_width - exact.yield_stress).abs()
+            / plug_cell.max(grid.spacing[1]),
         steps: run.state.step,
         most_iterations: run.most_iterations,
         converged: run.converged,
@@ -305,6 +336,86 @@ pub fn hb_poiseuille_flow_rate() -> Outcome {
     )
 }
 
+/// The stretched channel of `cells` across $0 \le y \le 2$ between walls at rest
+/// (`channel::stretched_channel`: half the cells in the core, growing by $1.1^{16/n}$ towards the
+/// walls).
+fn stretched_channel(cells: usize) -> Grid {
+    super::channel::stretched_channel(cells, 2.0, Boundary::Wall { velocity: [0.0; 3] })
+}
+
+/// HB Poiseuille (§5.1, the six cases of `hb_poiseuille_profile`) on the stretched channel of
+/// 32 cells across (ratio 1.049; the widest cell 1.46 times the core's): the profile within 1 %
+/// of $u_\text{plug}$ and the plug half-width within one of its cells, as on the uniform grid;
+/// the errors against the uniform grid's at the core's spacing, $E_u (h\,n/2)^2$ from the
+/// uniform run of the same $n$, in the detail.
+pub fn hb_poiseuille_stretched() -> Outcome {
+    let start = Instant::now();
+    let cells = 32;
+    let mut detail = String::new();
+    let (mut worst_profile, mut worst_plug, mut converged) = (0.0f64, 0.0f64, true);
+    for (n, plug, uniform, _) in hb_poiseuille_runs() {
+        let exact = HbPoiseuille {
+            yield_stress: *plug,
+            consistency: 1.0,
+            flow_index: *n,
+        };
+        let grid = stretched_channel(cells);
+        let scale = grid.spacing[1] * cells as f64 / 2.0;
+        let e = hb_poiseuille_on(exact, HB_REGULARISATION, grid);
+        converged &= e.converged;
+        worst_profile = worst_profile.max(e.profile);
+        worst_plug = worst_plug.max(e.plug_error_cells);
+        detail.push_str(&format!(
+            "n={n} y0/h={plug}: {:.3e}, plug {:.2} cells (uniform {:.3e}, ratio at the core's spacing {:.2}); ",
+            e.profile,
+            e.plug_error_cells,
+            uniform.profile,
+            e.profile / (uniform.profile * scale * scale)
+        ));
+    }
+    detail.push_str("Papanastasiou m = 1e4 s");
+    Outcome {
+        name: "hb_poiseuille_stretched".into(),
+        quantity: "max |u − u_exact| / u_plug at 32 cells across stretched towards the walls, worst of n = 0.5, 1, 1.5 × y0/h = 0.2, 0.5".into(),
+        measured: worst_profile,
+        reference: 0.0,
+        error: worst_profile,
+        criterion: "≤ 0.01, plug half-width within one cell".into(),
+        passed: worst_profile <= 0.01 && worst_plug <= 1.0 && converged,
+        source: "VALIDATION.md §5.1, Herschel–Bulkley plane Poiseuille flow".into(),
+        detail,
+        seconds: start.elapsed().as_secs_f64(),
+        curve: None,
+    }
+}
+
+/// Power-law Poiseuille ($\tau_y = 0$, $n = 0.5$) on the stretched channels of 16, 32 and 64
+/// cells across (ratios 1.1, 1.049, 1.024): observed order of the profile error on the finer
+/// refinement (the asymptotic one, as for the stretched Taylor–Green vortex), the coarser's in
+/// the detail.
+pub fn power_law_poiseuille_stretched_order() -> Outcome {
+    let start = Instant::now();
+    let errors = [16usize, 32, 64].map(|cells| power_law_profile_error(stretched_channel(cells)));
+    let orders: Vec<f64> = errors.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
+    let order = orders[1];
+    Outcome {
+        name: "power_law_poiseuille_stretched_order".into(),
+        quantity: "observed order of max |u − u_exact| / u_max, n = 0.5, on channels stretched towards the walls, refinement 32 → 64 cells across (ratios 1.049 → 1.024)".into(),
+        measured: order,
+        reference: 2.0,
+        error: (order - 2.0).abs(),
+        criterion: "≥ 1.9".into(),
+        passed: order >= 1.9,
+        source: "VALIDATION.md §5.1 with τ_y = 0 (power law, γ̇_min = 1e-8 1/s)".into(),
+        detail: format!(
+            "errors {:.3e}, {:.3e}, {:.3e}; orders {:.3}, {:.3}",
+            errors[0], errors[1], errors[2], orders[0], orders[1]
+        ),
+        seconds: start.elapsed().as_secs_f64(),
+        curve: None,
+    }
+}
+
 /// §5.4: the signed error of the centre velocity for each regularisation.
 pub fn hb_regularisation_error() -> Outcome {
     let start = Instant::now();
@@ -369,8 +480,9 @@ pub fn hb_regularisation_error() -> Outcome {
 }
 
 /// Power-law Poiseuille ($\tau_y = 0$, $n = 0.5$): profile error on 16, 32, 64 cells.
-pub fn power_law_poiseuille_order() -> Outcome {
-    let start = Instant::now();
+/// The steady power-law Poiseuille profile's max error over $u_\text{max}$ ($n = 0.5$, §5.1
+/// with $\tau_y = 0$) on a channel grid across $0 \le y \le 2$.
+fn power_law_profile_error(grid: Grid) -> f64 {
     let exact = HbPoiseuille {
         yield_stress: 0.0,
         consistency: 1.0,
@@ -378,25 +490,35 @@ pub fn power_law_poiseuille_order() -> Outcome {
     };
     let law = PowerLaw::new(1.0, 0.5, 1e-8).expect("valid power law");
     let u_max = exact.velocity(0.0);
-    let errors: Vec<f64> = [32, 64, 128]
+    let run = steady_channel_on(
+        grid,
+        Rheology::PowerLaw(law),
+        1.0,
+        HB_DT,
+        1e-9 * u_max,
+        20_000,
+    );
+    (1..=run.grid.cells[1])
+        .map(|j| {
+            let eta = run.grid.centre(1, j) - 1.0;
+            (run.state.velocity[0].at(1, j, 1) - exact.velocity(eta)).abs() / u_max
+        })
+        .fold(0.0, f64::max)
+}
+
+pub fn power_law_poiseuille_order() -> Outcome {
+    let start = Instant::now();
+    let errors: Vec<f64> = [32usize, 64, 128]
         .iter()
         .map(|&cells| {
-            let run = steady_channel(
-                Rheology::PowerLaw(law),
+            let h = 2.0 / cells as f64;
+            let wall = Boundary::Wall { velocity: [0.0; 3] };
+            power_law_profile_error(Grid::uniform(
                 [4, cells, 1],
-                2.0,
-                Boundary::Wall { velocity: [0.0; 3] },
-                1.0,
-                HB_DT,
-                1e-9 * u_max,
-                20_000,
-            );
-            (1..=cells)
-                .map(|j| {
-                    let eta = run.grid.centre(1, j) - 1.0;
-                    (run.state.velocity[0].at(1, j, 1) - exact.velocity(eta)).abs() / u_max
-                })
-                .fold(0.0, f64::max)
+                [h; 3],
+                [0.0; 3],
+                [[Boundary::Periodic; 2], [wall; 2], [Boundary::Periodic; 2]],
+            ))
         })
         .collect();
     let orders: Vec<f64> = errors.windows(2).map(|w| (w[0] / w[1]).log2()).collect();

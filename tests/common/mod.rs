@@ -41,6 +41,20 @@ pub fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
     (header, rows)
 }
 
+/// `case` (the small cavity or a variant) with its Newtonian water replaced by a Bingham fluid of
+/// τ_y = 0.1 Pa and μ_p = 0.01 Pa s (Papanastasiou, m = 100 s).
+pub fn with_bingham_fluid(case: &str) -> String {
+    assert!(
+        case.contains("viscosity = 0.01"),
+        "the case has the small cavity's fluid"
+    );
+    case.replacen(
+        "viscosity = 0.01",
+        "[fluid.rheology]\nmodel = \"bingham\"\nyield_stress = 0.1\nplastic_viscosity = 0.01\nregularisation = \"papanastasiou\"\nexponent = 100.0",
+        1,
+    )
+}
+
 /// A small valid case: 2-D lid-driven cavity, 16², a few steps.
 pub const SMALL_CAVITY: &str = r#"
 [domain]

@@ -15,6 +15,17 @@
 //! step's driving acceleration acts on the next as a body force, and the uniform shift after
 //! the step supplies only what changed.
 //!
+//! The first step of a generalised Newtonian fluid is iterated on its viscosity. Lagged from the
+//! initial field alone, its viscosity is that of the initial shear rates: for a stream started
+//! past a held sphere, none anywhere, and so the regularised law's plateau everywhere (10⁵ Pa s
+//! for a Bingham fluid of Bi 10 at m = 100 s); that step's pressure and marker forces (a
+//! thousand times the drag) then meet the next step's viscosity, a thousand times lower at the
+//! sphere, and blow the flow up (40 U in two steps; `tests/unbounded_sphere.rs`). So the first
+//! step is taken again from the saved start with the viscosity lagged from the midpoint
+//! $\tfrac12(u^0 + u^1)$ of the last try, until two tries end within 1 % of the largest speed
+//! of each other or after 10 tries. It converges in 3–4 tries to a drag that then wanders by
+//! ±1 % (the regularised plug's own sensitivity); a fluid that starts at rest settles in one.
+//!
 //! With `[contacts]` the rigid-body update is the discrete element method's (`dem`): the
 //! hydrodynamic loads of the fluid step are frozen while the spheres take as many equal
 //! sub-steps as the Hertz contact time and the lubrication correction need (velocity Verlet,
@@ -36,6 +47,27 @@ use crate::ibm::{ForcingState, ForcingStats, ImmersedSpheres};
 use crate::particles::{advance, HydrodynamicLoad, Motion, Particle};
 use nalgebra::Vector3;
 use std::time::Instant;
+
+/// The most tries of the first step of a generalised Newtonian fluid.
+pub const FIRST_STEP_ITERATIONS: usize = 10;
+/// How close two tries of the first step must end, relative to the largest speed.
+pub const FIRST_STEP_TOLERANCE: f64 = 1e-2;
+
+/// The largest magnitude of any value of three fields (ghosts included).
+fn largest_value(fields: &[Field; 3]) -> f64 {
+    fields
+        .iter()
+        .flat_map(|f| f.data.iter())
+        .fold(0.0, |m, v| m.max(v.abs()))
+}
+
+/// The largest difference between two sets of three fields.
+fn largest_difference(a: &[Field; 3], b: &[Field; 3]) -> f64 {
+    a.iter()
+        .zip(b)
+        .flat_map(|(a, b)| a.data.iter().zip(&b.data))
+        .fold(0.0, |m, (x, y)| m.max((x - y).abs()))
+}
 
 /// Fluid, spheres and their coupling.
 #[derive(Debug, Clone)]
@@ -181,22 +213,28 @@ impl Simulation {
                 sim.particles.len()
             ));
         }
-        match (sim.ibm.as_mut(), saved.forcing) {
+        sim.restore(saved)?;
+        Ok(sim)
+    }
+
+    /// Puts the simulation back to `saved`, a state of its own case.
+    fn restore(&mut self, saved: SimulationState) -> Result<(), String> {
+        match (self.ibm.as_mut(), saved.forcing) {
             (Some(ibm), Some(forcing)) => ibm.restore(forcing)?,
             (None, None) => {}
             _ => return Err("the checkpoint and the case differ in having spheres".into()),
         }
-        match (sim.dem.as_mut(), saved.contacts) {
+        match (self.dem.as_mut(), saved.contacts) {
             (Some((dem, _)), Some(contacts)) => dem.restore(contacts)?,
             (None, None) => {}
             _ => return Err("the checkpoint and the case differ in having contacts".into()),
         }
-        sim.state = saved.fluid;
-        sim.solver.projection.increment = saved.pressure_increment;
-        sim.particles = saved.particles;
-        sim.loads = saved.loads;
-        sim.driving_acceleration = saved.driving_acceleration;
-        Ok(sim)
+        self.state = saved.fluid;
+        self.solver.projection.increment = saved.pressure_increment;
+        self.particles = saved.particles;
+        self.loads = saved.loads;
+        self.driving_acceleration = saved.driving_acceleration;
+        Ok(())
     }
 
     pub fn grid(&self) -> &Grid {
@@ -252,6 +290,50 @@ impl Simulation {
 
     /// Advances fluid and spheres by `dt`.
     pub fn step(&mut self, dt: f64) -> CoupledStats {
+        if self.state.step == 0
+            && self
+                .solver
+                .properties
+                .rheology
+                .constant_viscosity()
+                .is_none()
+        {
+            return self.first_step_iterated(dt);
+        }
+        self.advance(dt)
+    }
+
+    /// The first step of a generalised Newtonian fluid, iterated on its lagged viscosity (module
+    /// doc): at most [`FIRST_STEP_ITERATIONS`] tries, until two in a row end within
+    /// [`FIRST_STEP_TOLERANCE`] of the largest speed of each other.
+    fn first_step_iterated(&mut self, dt: f64) -> CoupledStats {
+        let start = self.save();
+        let scale = largest_value(&start.fluid.velocity);
+        let mut stats = self.advance(dt);
+        for _ in 1..FIRST_STEP_ITERATIONS {
+            let end = self.state.velocity.clone();
+            let lag: [Field; 3] = std::array::from_fn(|c| {
+                let mut mid = end[c].clone();
+                for (m, u0) in mid.data.iter_mut().zip(&start.fluid.velocity[c].data) {
+                    *m = 0.5 * (*m + u0);
+                }
+                mid
+            });
+            self.restore(start.clone())
+                .expect("the state saved at this step fits");
+            self.solver.set_first_lag(Some(lag));
+            stats = self.advance(dt);
+            let change = largest_difference(&self.state.velocity, &end);
+            if change <= FIRST_STEP_TOLERANCE * scale.max(largest_value(&end)) {
+                break;
+            }
+        }
+        self.solver.set_first_lag(None);
+        stats
+    }
+
+    /// One coupled step (module doc).
+    fn advance(&mut self, dt: f64) -> CoupledStats {
         self.drive_mean_flow();
         let Some(ibm) = self.ibm.as_mut() else {
             let fluid = match self.stream.as_mut() {

@@ -687,21 +687,29 @@ fn a_sphere_whose_kernels_leave_the_core_exits_2() {
     );
 }
 
+/// The stability step limit with a yield-stress fluid (issue 21): the Bingham lid cavity runs
+/// at the limit of its least lagged viscosity, every viscous solve converged.
 #[test]
-fn the_stability_step_limit_with_a_yield_stress_fluid_exits_2() {
+fn the_stability_step_limit_runs_a_yield_stress_fluid() {
     let dir = tempfile::tempdir().unwrap();
     let text = with_bingham_fluid(&SMALL_CAVITY.replacen(
         "cfl = 0.5",
         "cfl = 0.5\nstep_limit = \"stability\"",
         1,
     ));
-    rejected_with(
-        dir.path(),
-        "yield_stability",
-        &text,
-        "the stability step limit with a yield-stress fluid",
-        "time.step_limit must be \"cfl\" with a non-Newtonian [fluid.rheology]",
+    std::fs::write(dir.path().join("yield_stability.toml"), text).unwrap();
+    let out = settle(&["run", "yield_stability.toml", "--out", "out"], dir.path());
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
     );
+    let (header, rows) = read_csv(&dir.path().join("out/timeseries.csv"));
+    let converged = header
+        .iter()
+        .position(|h| h == "viscous_converged")
+        .unwrap();
+    assert!(!rows.is_empty() && rows.iter().all(|row| row[converged] == 1.0));
 }
 
 #[test]

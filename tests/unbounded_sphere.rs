@@ -87,3 +87,42 @@ fn the_stability_step_limit_holds_a_sphere_in_a_creeping_stream_at_cfl_numbers_n
         );
     }
 }
+
+/// A Bingham sphere (Bi 10, Re 0.1) started in an unbounded stream (issue 21): the first step's
+/// viscosity, lagged from the uniform stream alone, is the plateau's everywhere, and the next
+/// step's, a thousand times lower at the sphere, used to meet that step's pressure and forces
+/// and blow the flow up to 40 U within two steps. Iterated on its own midpoint, the first step
+/// starts the flow it should: for 0.5 d/U in CFL steps the kinetic energy stays within 2 % of
+/// the stream's and the steps do not collapse, every viscous solve converged.
+#[test]
+fn a_yield_stress_sphere_started_in_an_unbounded_stream_stays_bounded() {
+    let dir = tempfile::tempdir().unwrap();
+    let text =
+        unbounded(0.1, 0.5).replacen("unbounded = true", "unbounded = true\nbingham = 10.0", 1);
+    run(dir.path(), "bingham", &text);
+    let (header, rows) = read_csv(&dir.path().join("bingham/timeseries.csv"));
+    let (energy, dt, converged) = (
+        column(&header, "kinetic_energy"),
+        column(&header, "dt"),
+        column(&header, "viscous_converged"),
+    );
+    let first = &rows[0];
+    for row in &rows {
+        assert!(
+            (row[energy] / first[energy] - 1.0).abs() < 0.02,
+            "kinetic energy {} J at step {} against {} J at the first",
+            row[energy],
+            row[0],
+            first[energy]
+        );
+        assert_eq!(row[converged], 1.0, "step {}", row[0]);
+    }
+    // The last step is cut to the end time; the one before is the flow's.
+    let before_last = &rows[rows.len() - 2];
+    assert!(
+        before_last[dt] > 0.5 * first[dt],
+        "the step fell from {} s to {} s",
+        first[dt],
+        before_last[dt]
+    );
+}

@@ -24,8 +24,8 @@
 //! hydrodynamic force, $F = \mathbf F_h\cdot\hat{\mathbf x}$. It runs in CFL steps, as the box
 //! does: the stability step limit (`time.step_limit`) is many CFL steps long where inertia is
 //! weak, but a held sphere's drag then creeps to its steady value over hundreds of steps
-//! (docs/VALIDATION.md), so it is not the kind's. Newtonian fluids only, for now (the stretched
-//! grid's variable-viscosity solve is not there yet).
+//! (docs/VALIDATION.md), so it is not the kind's. Any fluid of the kind: a yield-stress one's
+//! plug crosses the far-field faces as the free stream.
 
 use super::regularisation::{Fluid, RegularisationInputs};
 use super::unbounded::Unbounded;
@@ -127,14 +127,6 @@ pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseErr
     let fluid_table = fluid.table(&inputs.regularisation, TOWED_TABLE, file)?;
     let fluid = ("fluid", Value::Table(fluid_table));
     if inputs.unbounded {
-        if bi > 0.0 || n != 1.0 {
-            return Err(invalid(
-                &key("unbounded"),
-                "be false with a yield stress or a flow index other than 1, for now (stretched grids run Newtonian fluids only)",
-                format!("true with bingham = {bi}, flow_index = {n}"),
-                file,
-            ));
-        }
         return unbounded(&inputs, per_d, duration, [d, rho_f, u], fluid, file);
     }
     let given = [

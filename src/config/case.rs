@@ -161,17 +161,14 @@ impl Case {
     }
 
     /// What bounds a step the flow sets (`fluid::time_step`): the CFL number, or the scheme's
-    /// stability at the fluid's kinematic viscosity (validated Newtonian).
+    /// stability at the fluid's kinematic viscosity (at the least of its lagged field for a
+    /// generalised Newtonian fluid).
     pub fn step_limit(&self) -> StepLimit {
-        match self.time.step {
-            StepControl::Stability { .. } => StepLimit::Stability {
-                kinematic_viscosity: self
-                    .fluid
-                    .rheology
-                    .constant_viscosity()
-                    .expect("the stability limit is validated for Newtonian fluids")
-                    / self.fluid.density,
+        match (self.time.step, self.fluid.rheology.constant_viscosity()) {
+            (StepControl::Stability { .. }, Some(mu)) => StepLimit::Stability {
+                kinematic_viscosity: mu / self.fluid.density,
             },
+            (StepControl::Stability { .. }, None) => StepLimit::LeastLaggedViscosity,
             _ => StepLimit::Advective,
         }
     }

@@ -187,14 +187,6 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
     let body_force = ck.finite3("fluid.body_force", fluid.body_force.unwrap_or([0.0; 3]))?;
 
     let time = time_control(&ck, raw.time.as_ref())?;
-    if matches!(time.step, StepControl::Stability { .. }) && rheology.constant_viscosity().is_none()
-    {
-        return Err(ck.invalid(
-            "time.step_limit",
-            &format!("be \"{STEP_LIMIT_CFL}\" with a non-Newtonian [fluid.rheology]: the stability limit is derived for a constant viscosity, for now"),
-            format!("\"{STEP_LIMIT_STABILITY}\""),
-        ));
-    }
 
     let solver_raw = raw.solver.clone().unwrap_or_default();
     let solver = SolverSettings {

@@ -45,7 +45,7 @@
 //! inequality is spectrally equivalent to the symmetric coupled operator with a constant
 //! independent of the contrast.
 
-use super::strain_rate::{StaggeredScalar, StrainRate};
+use super::strain_rate::{centre_box, edge_box, StaggeredScalar, StrainRate};
 use super::ViscousResponse;
 use crate::grid::{
     extrapolate_outflow, fill_velocity_ghosts, fill_velocity_ghosts_with, wrap_periodic, Boundary,
@@ -79,6 +79,9 @@ pub struct CoupledViscous {
     /// Relative tolerance: $\max|r/A_{pp}| \le \epsilon \max(|u_0|, |b/A_{pp}|)$.
     pub tolerance: f64,
     pub max_iterations: usize,
+    /// What the first step lags the viscosity from instead of the initial velocity (the
+    /// midpoint of a previous try of it, `Simulation::step`).
+    pub first_lag: Option<[Field; 3]>,
 }
 
 /// The Krylov method of the solve and its work vectors: CG while the operator is symmetric,
@@ -167,6 +170,7 @@ impl CoupledViscous {
             krylov: Krylov::for_grid(grid),
             tolerance,
             max_iterations,
+            first_lag: None,
         }
     }
 
@@ -189,8 +193,28 @@ impl CoupledViscous {
         0.5 * self.density * self.twice_nu.centre.data[n]
     }
 
-    /// Evaluates the lagged viscosity from $\tfrac12(u^n + u^{n-1})$, or from $u^n$ alone on
-    /// the first step (`previous` absent); ghosts must be filled.
+    /// The least lagged kinematic viscosity $\nu = \mu/\rho$ [m²/s] over the cell centres and
+    /// edges of the last [`CoupledViscous::lag_viscosity`]; `None` before the first.
+    pub fn least_kinematic_viscosity(&self, grid: &Grid) -> Option<f64> {
+        let mut least = f64::INFINITY;
+        let boxes = std::iter::once((&self.twice_nu.centre, centre_box(grid)))
+            .chain((0..3).map(|t| (&self.twice_nu.edges[t], edge_box(grid, t))));
+        for (field, range) in boxes {
+            for k in range[2].0..=range[2].1 {
+                for j in range[1].0..=range[1].1 {
+                    let row = field.index(0, j, k);
+                    least = field.data[row + range[0].0..=row + range[0].1]
+                        .iter()
+                        .fold(least, |m, &v| m.min(v));
+                }
+            }
+        }
+        (least > 0.0 && least.is_finite()).then_some(0.5 * least)
+    }
+
+    /// Evaluates the lagged viscosity from $\tfrac12(u^n + u^{n-1})$, or on the first step
+    /// (`previous` absent) from [`CoupledViscous::first_lag`] where set and $u^n$ alone
+    /// otherwise; ghosts must be filled.
     pub fn lag_viscosity(
         &mut self,
         grid: &Grid,
@@ -211,7 +235,10 @@ impl CoupledViscous {
                         *l = 0.5 * (a + b);
                     }
                 }
-                None => lagged[c].data.copy_from_slice(&current[c].data),
+                None => {
+                    let first = self.first_lag.as_ref().map_or(&current[c], |lag| &lag[c]);
+                    lagged[c].data.copy_from_slice(&first.data);
+                }
             }
         }
         self.strain.compute(grid, &self.residual);

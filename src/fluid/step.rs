@@ -276,11 +276,44 @@ impl FluidSolver {
             &self.grid,
             &state.velocity,
             cfl,
-            limit,
+            self.step_limit_now(limit),
             self.properties.acceleration,
             state.previous_dt,
             dt_max,
         )
+    }
+
+    /// `limit` as it stands now: [`StepLimit::LeastLaggedViscosity`] becomes the stability limit
+    /// at the least kinematic viscosity of the last step's lagged field (the CFL limit before
+    /// the first step); every other limit is itself.
+    pub fn step_limit_now(&self, limit: StepLimit) -> StepLimit {
+        match (limit, &self.viscous) {
+            (StepLimit::LeastLaggedViscosity, ViscousSolve::Coupled(v)) => {
+                match v.least_kinematic_viscosity(&self.grid) {
+                    Some(kinematic_viscosity) => StepLimit::Stability {
+                        kinematic_viscosity,
+                    },
+                    None => StepLimit::Advective,
+                }
+            }
+            (StepLimit::LeastLaggedViscosity, ViscousSolve::Newtonian(_)) => StepLimit::Stability {
+                kinematic_viscosity: self
+                    .properties
+                    .rheology
+                    .constant_viscosity()
+                    .expect("a Newtonian fluid")
+                    / self.properties.density,
+            },
+            (other, _) => other,
+        }
+    }
+
+    /// The velocity the first step lags a generalised Newtonian fluid's viscosity from, in
+    /// place of the initial one (`None`: the initial one); a Newtonian fluid ignores it.
+    pub fn set_first_lag(&mut self, lag: Option<[Field; 3]>) {
+        if let ViscousSolve::Coupled(v) = &mut self.viscous {
+            v.first_lag = lag;
+        }
     }
 
     /// Advances `state` by `dt`.

@@ -30,7 +30,13 @@
 //!   increment vanishes and the forcing's correction with it). How fast it is reached is another
 //!   matter: with immersed spheres at $\nu\Delta t/h^2 \gg 1$ the drag creeps to it over hundreds
 //!   of steps (docs/VALIDATION.md, "The stability step limit"). $\nu$ is
-//!   the fluid's kinematic viscosity (Newtonian fluids only).
+//!   the fluid's kinematic viscosity.
+//! - `LeastLaggedViscosity`: `Stability` for a generalised Newtonian fluid, with $\nu$ the
+//!   least kinematic viscosity of the lagged viscosity field of the last step. Where the
+//!   viscosity varies, the frozen-coefficient analysis holds place by place, and the least
+//!   viscosity anywhere paired with the largest speed anywhere is the bound's worst case; this
+//!   is the standard local argument, not a proof for variable coefficients (the health check's
+//!   stability number watches the same quantity).
 //!
 //! Returns `None` when nothing bounds the step (no flow, no forcing, no moving wall, no
 //! $\Delta t_\text{max}$).
@@ -54,6 +60,11 @@ pub enum StepLimit {
     Advective,
     /// The linear stability of the scheme with this kinematic viscosity [m²/s].
     Stability { kinematic_viscosity: f64 },
+    /// The linear stability of the scheme at the least kinematic viscosity of the flow's lagged
+    /// viscosity field (a generalised Newtonian fluid); the fluid solver resolves it into
+    /// `Stability` each step (`FluidSolver::step_limit_now`), and until it has a viscosity field
+    /// it is `Advective`.
+    LeastLaggedViscosity,
 }
 
 /// The largest speed along each axis in `velocity` or given at any face [m/s].

@@ -51,7 +51,8 @@ pub fn check_health(
     }
     if cfl > limits.max_cfl {
         match limits.step_limit {
-            StepLimit::Advective => {
+            // Unresolved, the lagged-viscosity limit is the CFL step (before the first step).
+            StepLimit::Advective | StepLimit::LeastLaggedViscosity => {
                 return Err(HealthFailure::Cfl {
                     cfl,
                     limit: limits.max_cfl,

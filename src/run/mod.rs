@@ -251,7 +251,7 @@ pub fn run_case(
         snapshot(&mut run.snapshots, &sim)?;
     }
     let step_limit = case.step_limit();
-    let limits = HealthLimits {
+    let mut limits = HealthLimits {
         max_cfl: case.health.max_cfl,
         max_divergence: case.health.max_divergence,
         step_limit,
@@ -318,6 +318,7 @@ pub fn run_case(
         let health_due = state.step % case.health.every == 0;
         let series_due = state.step % case.output.series_every == 0;
         if health_due {
+            limits.step_limit = sim.solver.step_limit_now(step_limit);
             let healthy = check_health(&grid, &state.velocity, dt, &limits)
                 .and_then(|()| check_step(chosen_step, run.longest_step));
             if let Err(failure) = healthy {

@@ -588,18 +588,24 @@ fn a_stretched_cavity_runs() {
 #[test]
 fn a_stretched_yield_stress_cavity_runs() {
     let dir = tempfile::tempdir().unwrap();
-    std::fs::write(
-        dir.path().join("stretched.toml"),
-        with_bingham_fluid(&stretched_cavity()),
-    )
-    .unwrap();
-    let out = settle(&["run", "stretched.toml", "--out", "out"], dir.path());
+    runs_with_every_viscous_solve_converged(
+        dir.path(),
+        "stretched",
+        &with_bingham_fluid(&stretched_cavity()),
+    );
+}
+
+/// Runs `text` as `NAME.toml` in `dir` and asserts that it succeeds with every viscous solve of
+/// its series converged.
+fn runs_with_every_viscous_solve_converged(dir: &std::path::Path, name: &str, text: &str) {
+    std::fs::write(dir.join(format!("{name}.toml")), text).unwrap();
+    let out = settle(&["run", &format!("{name}.toml"), "--out", name], dir);
     assert!(
         out.status.success(),
-        "{}",
+        "{name}: {}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let (header, rows) = read_csv(&dir.path().join("out/timeseries.csv"));
+    let (header, rows) = read_csv(&dir.join(name).join("timeseries.csv"));
     let converged = header
         .iter()
         .position(|h| h == "viscous_converged")
@@ -697,19 +703,7 @@ fn the_stability_step_limit_runs_a_yield_stress_fluid() {
         "cfl = 0.5\nstep_limit = \"stability\"",
         1,
     ));
-    std::fs::write(dir.path().join("yield_stability.toml"), text).unwrap();
-    let out = settle(&["run", "yield_stability.toml", "--out", "out"], dir.path());
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let (header, rows) = read_csv(&dir.path().join("out/timeseries.csv"));
-    let converged = header
-        .iter()
-        .position(|h| h == "viscous_converged")
-        .unwrap();
-    assert!(!rows.is_empty() && rows.iter().all(|row| row[converged] == 1.0));
+    runs_with_every_viscous_solve_converged(dir.path(), "yield_stability", &text);
 }
 
 #[test]

@@ -163,15 +163,20 @@ pub fn hb_poiseuille(
     regularisation: Regularisation,
     cells: usize,
 ) -> HbErrors {
+    hb_poiseuille_on(exact, regularisation, uniform_channel(cells))
+}
+
+/// The uniform channel of `cells` across $0 \le y \le 2$ between walls at rest, 4 cells along
+/// x and 1 along z, both periodic.
+fn uniform_channel(cells: usize) -> Grid {
     let h = 2.0 / cells as f64;
     let wall = Boundary::Wall { velocity: [0.0; 3] };
-    let grid = Grid::uniform(
+    Grid::uniform(
         [4, cells, 1],
         [h; 3],
         [0.0; 3],
         [[Boundary::Periodic; 2], [wall; 2], [Boundary::Periodic; 2]],
-    );
-    hb_poiseuille_on(exact, regularisation, grid)
+    )
 }
 
 /// Runs HB Poiseuille on a channel grid across $0 \le y \le 2$, uniform or stretched.
@@ -396,16 +401,35 @@ pub fn hb_poiseuille_stretched() -> Outcome {
 pub fn power_law_poiseuille_stretched_order() -> Outcome {
     let start = Instant::now();
     let errors = [16usize, 32, 64].map(|cells| power_law_profile_error(stretched_channel(cells)));
-    let orders: Vec<f64> = errors.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
-    let order = orders[1];
+    let orders = [0, 1].map(|r| (errors[r] / errors[r + 1]).log2());
+    power_law_order_outcome(
+        "power_law_poiseuille_stretched_order",
+        "observed order of max |u − u_exact| / u_max, n = 0.5, on channels stretched towards the walls, refinement 32 → 64 cells across (ratios 1.049 → 1.024)",
+        errors,
+        orders,
+        (orders[1], 1.9),
+        start,
+    )
+}
+
+/// The outcome of a power-law Poiseuille order study: three errors, the two orders, the order
+/// judged and the least it may be.
+fn power_law_order_outcome(
+    name: &str,
+    quantity: &str,
+    errors: [f64; 3],
+    orders: [f64; 2],
+    (order, required): (f64, f64),
+    start: Instant,
+) -> Outcome {
     Outcome {
-        name: "power_law_poiseuille_stretched_order".into(),
-        quantity: "observed order of max |u − u_exact| / u_max, n = 0.5, on channels stretched towards the walls, refinement 32 → 64 cells across (ratios 1.049 → 1.024)".into(),
+        name: name.into(),
+        quantity: quantity.into(),
         measured: order,
         reference: 2.0,
         error: (order - 2.0).abs(),
-        criterion: "≥ 1.9".into(),
-        passed: order >= 1.9,
+        criterion: format!("≥ {required}"),
+        passed: order >= required,
         source: "VALIDATION.md §5.1 with τ_y = 0 (power law, γ̇_min = 1e-8 1/s)".into(),
         detail: format!(
             "errors {:.3e}, {:.3e}, {:.3e}; orders {:.3}, {:.3}",
@@ -508,38 +532,16 @@ fn power_law_profile_error(grid: Grid) -> f64 {
 
 pub fn power_law_poiseuille_order() -> Outcome {
     let start = Instant::now();
-    let errors: Vec<f64> = [32usize, 64, 128]
-        .iter()
-        .map(|&cells| {
-            let h = 2.0 / cells as f64;
-            let wall = Boundary::Wall { velocity: [0.0; 3] };
-            power_law_profile_error(Grid::uniform(
-                [4, cells, 1],
-                [h; 3],
-                [0.0; 3],
-                [[Boundary::Periodic; 2], [wall; 2], [Boundary::Periodic; 2]],
-            ))
-        })
-        .collect();
-    let orders: Vec<f64> = errors.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
-    let order = orders.iter().cloned().fold(f64::INFINITY, f64::min);
-    Outcome {
-        name: "power_law_poiseuille_order".into(),
-        quantity: "observed order of max |u − u_exact| / u_max, n = 0.5, 32 → 64 → 128 cells"
-            .into(),
-        measured: order,
-        reference: 2.0,
-        error: (order - 2.0).abs(),
-        criterion: "≥ 1.8".into(),
-        passed: order >= 1.8,
-        source: "VALIDATION.md §5.1 with τ_y = 0 (power law, γ̇_min = 1e-8 1/s)".into(),
-        detail: format!(
-            "errors {:.3e}, {:.3e}, {:.3e}; orders {:.3}, {:.3}",
-            errors[0], errors[1], errors[2], orders[0], orders[1]
-        ),
-        seconds: start.elapsed().as_secs_f64(),
-        curve: None,
-    }
+    let errors = [32usize, 64, 128].map(|cells| power_law_profile_error(uniform_channel(cells)));
+    let orders = [0, 1].map(|r| (errors[r] / errors[r + 1]).log2());
+    power_law_order_outcome(
+        "power_law_poiseuille_order",
+        "observed order of max |u − u_exact| / u_max, n = 0.5, 32 → 64 → 128 cells",
+        errors,
+        orders,
+        (orders[0].min(orders[1]), 1.8),
+        start,
+    )
 }
 
 /// Bingham Couette flow (§5.2): upper wall at U = 1, τ_y = 1, μ_p = 1: linear, all yielded.

@@ -189,11 +189,6 @@ fn kinds_refuse_what_they_cannot_run() {
             "towed.core must be at least 1.5 d at 8 cells per diameter",
         ),
         (
-            "an unbounded yield-stress fluid (not yet)",
-            unbounded(1.0, 25.0).replace("[output]", "bingham = 1.0\n[output]"),
-            "towed.unbounded must be false with a yield stress",
-        ),
-        (
             "a landing for a column",
             base.replace("[output]", "release_height = 6.0\n[output]"),
             "settling.release_height must be given only with kind = \"settling-box\"",

@@ -24,7 +24,7 @@
 //! step is taken again from the saved start with the viscosity lagged from the midpoint
 //! $\tfrac12(u^0 + u^1)$ of the last try, until two tries end within 1 % of the largest speed
 //! of each other or after 10 tries. It converges in 3–4 tries to a drag that then wanders by
-//! ±1 % (the regularised plug's own sensitivity); a fluid that starts at rest settles in one.
+//! ±1 % (the regularised plug's own sensitivity); a fluid that starts at rest takes two.
 //!
 //! With `[contacts]` the rigid-body update is the discrete element method's (`dem`): the
 //! hydrodynamic loads of the fluid step are frozen while the spheres take as many equal

@@ -3,8 +3,8 @@
 
 mod common;
 use common::{
-    read_csv, rejected_with, settle, with_bingham_fluid, CONTACTS, SMALL_CAVITY, SMALL_SETTLING,
-    SMALL_STREAM,
+    read_csv, rejected_with, run_case, settle, with_bingham_fluid, CONTACTS, SMALL_CAVITY,
+    SMALL_SETTLING, SMALL_STREAM,
 };
 
 /// (what is wrong, the TOML edit as (from, to) on the small cavity, text the message must name)
@@ -598,13 +598,7 @@ fn a_stretched_yield_stress_cavity_runs() {
 /// Runs `text` as `NAME.toml` in `dir` and asserts that it succeeds with every viscous solve of
 /// its series converged.
 fn runs_with_every_viscous_solve_converged(dir: &std::path::Path, name: &str, text: &str) {
-    std::fs::write(dir.join(format!("{name}.toml")), text).unwrap();
-    let out = settle(&["run", &format!("{name}.toml"), "--out", name], dir);
-    assert!(
-        out.status.success(),
-        "{name}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    run_case(dir, name, text);
     let (header, rows) = read_csv(&dir.join(name).join("timeseries.csv"));
     let converged = header
         .iter()

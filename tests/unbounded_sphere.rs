@@ -4,24 +4,13 @@
 
 mod common;
 
-use common::{read_csv, settle};
+use common::{read_csv, run_case};
 use std::f64::consts::PI;
-use std::path::Path;
 
 /// Re `reynolds` at 8 cells per diameter with the far field 4 d away (44³ cells), for
 /// `duration` d/U.
 fn unbounded(reynolds: f64, duration: f64) -> String {
     format!("kind = \"towed\"\n[towed]\nreynolds = {reynolds}\nunbounded = true\nfar_field = 4\nduration = {duration}\n[output]\nseries_every = 1\n")
-}
-
-fn run(dir: &Path, name: &str, text: &str) {
-    std::fs::write(dir.join(format!("{name}.toml")), text).unwrap();
-    let out = settle(&["run", &format!("{name}.toml"), "--out", name], dir);
-    assert!(
-        out.status.success(),
-        "{name}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
 }
 
 /// The column of `name` in a CSV's header.
@@ -35,7 +24,7 @@ fn column(header: &[String], name: &str) -> usize {
 #[test]
 fn an_unbounded_towed_sphere_is_held_in_the_stream_and_dragged_along_it() {
     let dir = tempfile::tempdir().unwrap();
-    run(dir.path(), "held", &unbounded(1.0, 2.0));
+    run_case(dir.path(), "held", &unbounded(1.0, 2.0));
     let (header, rows) = read_csv(&dir.path().join("held/particles.csv"));
     let last = rows.last().unwrap();
     let x = column(&header, "x");
@@ -73,7 +62,7 @@ fn the_stability_step_limit_holds_a_sphere_in_a_creeping_stream_at_cfl_numbers_n
         .replacen("end_time = 4.0\n", "steps = 30\n", 1)
         .replacen("step_limit = \"cfl\"", "step_limit = \"stability\"", 1);
     assert!(text.contains("steps = 30\n") && text.contains("step_limit = \"stability\""));
-    run(dir.path(), "creeping", &text);
+    run_case(dir.path(), "creeping", &text);
     let (header, rows) = read_csv(&dir.path().join("creeping/timeseries.csv"));
     let (cfl, energy) = (column(&header, "cfl"), column(&header, "kinetic_energy"));
     assert_eq!(rows.len(), 30);
@@ -99,7 +88,7 @@ fn a_yield_stress_sphere_started_in_an_unbounded_stream_stays_bounded() {
     let dir = tempfile::tempdir().unwrap();
     let text =
         unbounded(0.1, 0.5).replacen("unbounded = true", "unbounded = true\nbingham = 10.0", 1);
-    run(dir.path(), "bingham", &text);
+    run_case(dir.path(), "bingham", &text);
     let (header, rows) = read_csv(&dir.path().join("bingham/timeseries.csv"));
     let (energy, dt, converged) = (
         column(&header, "kinetic_energy"),

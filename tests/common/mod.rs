@@ -21,6 +21,17 @@ pub fn rejected_with(dir: &std::path::Path, name: &str, text: &str, what: &str, 
     );
 }
 
+/// Runs the case `text` as `NAME.toml` in `dir` into `dir/NAME` and asserts that it succeeds.
+pub fn run_case(dir: &Path, name: &str, text: &str) {
+    std::fs::write(dir.join(format!("{name}.toml")), text).unwrap();
+    let out = settle(&["run", &format!("{name}.toml"), "--out", name], dir);
+    assert!(
+        out.status.success(),
+        "{name}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
 /// Runs the `settle` binary with `args` in `dir`.
 pub fn settle(args: &[&str], dir: &Path) -> Output {
     Command::new(env!("CARGO_BIN_EXE_settle"))

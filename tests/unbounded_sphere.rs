@@ -115,3 +115,43 @@ fn a_yield_stress_sphere_started_in_an_unbounded_stream_stays_bounded() {
         before_last[dt]
     );
 }
+
+/// At the stability limit a Herschel–Bulkley sphere's drag rises to its steady value step by
+/// step. It alternated (±5 % between successive steps at step 20, then a cycle of ±0.4 % that
+/// never decayed) while the immersed forcing took its response from the diagonal blocks of the
+/// coupled operator instead of its Laplacian form (`fluid::coupled_viscous`'s module doc).
+#[test]
+fn a_yield_stress_sphere_held_at_the_stability_limit_approaches_its_drag_without_alternating() {
+    let dir = tempfile::tempdir().unwrap();
+    let case = unbounded(0.1, 1000.0).replacen(
+        "unbounded = true",
+        "unbounded = true\nbingham = 10.0\nflow_index = 0.6",
+        1,
+    );
+    let resolved = settle::config::Input::from_toml(&case, "hb")
+        .unwrap()
+        .to_toml();
+    let text = resolved
+        .replacen("end_time = 100.0\n", "steps = 30\n", 1)
+        .replacen("step_limit = \"cfl\"", "step_limit = \"stability\"", 1);
+    assert!(text.contains("steps = 30\n") && text.contains("step_limit = \"stability\""));
+    run_case(dir.path(), "hb", &text);
+    let (header, rows) = read_csv(&dir.path().join("hb/particles.csv"));
+    let fx = column(&header, "fx");
+    let drag: Vec<f64> = rows.iter().map(|row| row[fx]).collect();
+    assert_eq!(drag.len(), 30);
+    let changes: Vec<f64> = drag.windows(2).map(|w| w[1] - w[0]).collect();
+    // An alternation larger than 1e-3 of the drag; the approach may wiggle by less near the end.
+    for (k, pair) in changes.windows(2).enumerate().skip(2) {
+        let least = pair[0].abs().min(pair[1].abs());
+        assert!(
+            pair[0] * pair[1] >= 0.0 || least < 1e-3 * drag[k + 1],
+            "the drag went {} → {} → {} N at steps {}–{}",
+            drag[k],
+            drag[k + 1],
+            drag[k + 2],
+            k + 1,
+            k + 3
+        );
+    }
+}

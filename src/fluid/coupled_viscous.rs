@@ -44,6 +44,19 @@
 //! (`solvers::DiffusionOperator`, with the outflow face's zero gradient), which by Korn's
 //! inequality is spectrally equivalent to the symmetric coupled operator with a constant
 //! independent of the contrast.
+//!
+//! The immersed forcing takes the solve's response to a marker force from one V-cycle of these
+//! blocks too (`fluid::ViscousResponse`), but of their Laplacian form
+//! $\sigma u_c - \sum_a \partial_a(\nu\,\partial_a u_c)$, reassembled after the solve when the
+//! forcing first asks. At constant $\nu$, $\nabla\cdot(2\nu\mathbf D(\mathbf u)) =
+//! \nu\nabla^2\mathbf u$ on the divergence-free fields that the projection leaves, so the marker
+//! forces, corrected through it and carried from step to step, converge as with the Newtonian
+//! solve. The diagonal block, with $2\nu$ on the normal derivative, answers a force with as
+//! little as half of that velocity: the correction then overshoots by up to a factor two, an
+//! eigenvalue of the step near $-1$, and a towed Herschel–Bulkley sphere's drag alternated by
+//! ±5 % at the stability step limit and settled into a cycle of ±0.4 % (docs/VALIDATION.md).
+//! As the solve's preconditioner the Laplacian form is the worse one at high contrast (196 CG
+//! iterations in a step of `bingham_contrast_1e6`, 76 with the diagonal block).
 
 use super::strain_rate::{centre_box, edge_box, StaggeredScalar, StrainRate};
 use super::ViscousResponse;
@@ -73,6 +86,8 @@ pub struct CoupledViscous {
     /// $2\nu = 2\mu/\rho$ at centres and edges [m²/s].
     twice_nu: StaggeredScalar,
     preconditioners: [DiffusionOperator; 3],
+    /// The form the preconditioners were last assembled in, and their $\sigma$.
+    blocks: (BlockForm, f64),
     multigrid: [Multigrid; 3],
     residual: [Field; 3],
     krylov: Krylov,
@@ -82,6 +97,15 @@ pub struct CoupledViscous {
     /// What the first step lags the viscosity from instead of the initial velocity (the
     /// midpoint of a previous try of it, `Simulation::step`).
     pub first_lag: Option<[Field; 3]>,
+}
+
+/// The viscosity on the normal derivative of a component's block (module doc).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum BlockForm {
+    /// $2\nu$, as in the coupled operator's diagonal block: the solve's preconditioner.
+    Diagonal,
+    /// $\nu$, as on every other derivative: the forcing's response.
+    Laplacian,
 }
 
 /// The Krylov method of the solve and its work vectors: CG while the operator is symmetric,
@@ -165,6 +189,7 @@ impl CoupledViscous {
             strain: StrainRate::new(grid),
             twice_nu: StaggeredScalar::new(grid),
             preconditioners,
+            blocks: (BlockForm::Diagonal, 0.0),
             multigrid,
             residual: zero(),
             krylov: Krylov::for_grid(grid),
@@ -258,23 +283,7 @@ impl CoupledViscous {
         rhs: &[Field; 3],
         sigma: f64,
     ) -> SolveStats {
-        for (c, preconditioner) in self.preconditioners.iter_mut().enumerate() {
-            for a in 0..3 {
-                let source = if a == c {
-                    &self.twice_nu.centre
-                } else {
-                    &self.twice_nu.edges[3 - a - c]
-                };
-                let scale = if a == c { 1.0 } else { 0.5 };
-                let target = preconditioner.coefficients_mut(a);
-                target
-                    .data
-                    .iter_mut()
-                    .zip(&source.data)
-                    .for_each(|(t, s)| *t = scale * s);
-            }
-            preconditioner.assemble(sigma);
-        }
+        self.assemble_blocks(BlockForm::Diagonal, sigma);
 
         // r = b - A u0 with the second-order wall closure and the walls' own velocities.
         apply_operator(
@@ -324,17 +333,52 @@ impl CoupledViscous {
         fill_velocity_ghosts(grid, velocity);
         stats
     }
+
+    /// Assembles the preconditioners' blocks in `form` from the lagged viscosity, with `sigma`.
+    fn assemble_blocks(&mut self, form: BlockForm, sigma: f64) {
+        let normal = match form {
+            BlockForm::Diagonal => 1.0,
+            BlockForm::Laplacian => 0.5,
+        };
+        for (c, preconditioner) in self.preconditioners.iter_mut().enumerate() {
+            for a in 0..3 {
+                let source = if a == c {
+                    &self.twice_nu.centre
+                } else {
+                    &self.twice_nu.edges[3 - a - c]
+                };
+                let scale = if a == c { normal } else { 0.5 };
+                let target = preconditioner.coefficients_mut(a);
+                target
+                    .data
+                    .iter_mut()
+                    .zip(&source.data)
+                    .for_each(|(t, s)| *t = scale * s);
+            }
+            preconditioner.assemble(sigma);
+        }
+        self.blocks = (form, sigma);
+    }
+
+    /// The blocks of the forcing's response: the last solve's, in their Laplacian form.
+    fn laplacian_blocks(&mut self) {
+        if let (BlockForm::Diagonal, sigma) = self.blocks {
+            self.assemble_blocks(BlockForm::Laplacian, sigma);
+        }
+    }
 }
 
-/// One symmetric V-cycle per component of the diagonal blocks of the last
-/// [`CoupledViscous::solve`] (its preconditioner, with its $\sigma$ and viscosity): spectrally
-/// equivalent to the coupled $H^{-1}$ at any viscosity contrast.
+/// One symmetric V-cycle per component of the Laplacian-form blocks of the last
+/// [`CoupledViscous::solve`] (with its $\sigma$ and viscosity): the coupled $H^{-1}$ on
+/// divergence-free fields at constant viscosity (module doc).
 impl ViscousResponse for CoupledViscous {
     fn respond(&mut self, force: &[Field; 3], response: &mut [Field; 3]) {
+        self.laplacian_blocks();
         symmetric_cycles_from_zero(&mut self.multigrid, &self.preconditioners, force, response);
     }
 
     fn respond_near(&mut self, force: &[Field; 3], response: &mut [Field; 3], near: &[Window; 3]) {
+        self.laplacian_blocks();
         symmetric_cycles_from_zero_near(
             &mut self.multigrid,
             &self.preconditioners,

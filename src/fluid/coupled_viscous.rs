@@ -46,17 +46,18 @@
 //! independent of the contrast.
 //!
 //! The immersed forcing takes the solve's response to a marker force from one V-cycle of these
-//! blocks too (`fluid::ViscousResponse`), but of their Laplacian form
-//! $\sigma u_c - \sum_a \partial_a(\nu\,\partial_a u_c)$, reassembled after the solve when the
-//! forcing first asks. At constant $\nu$, $\nabla\cdot(2\nu\mathbf D(\mathbf u)) =
-//! \nu\nabla^2\mathbf u$ on the divergence-free fields that the projection leaves, so the marker
-//! forces, corrected through it and carried from step to step, converge as with the Newtonian
-//! solve. The diagonal block, with $2\nu$ on the normal derivative, answers a force with as
-//! little as half of that velocity: the correction then overshoots by up to a factor two, an
-//! eigenvalue of the step near $-1$, and a towed Herschel–Bulkley sphere's drag alternated by
-//! ±5 % at the stability step limit and settled into a cycle of ±0.4 % (docs/VALIDATION.md).
-//! As the solve's preconditioner the Laplacian form is the worse one at high contrast (196 CG
-//! iterations in a step of `bingham_contrast_1e6`, 76 with the diagonal block).
+//! blocks too (`fluid::ViscousResponse`), scaled by [`RESPONSE_SCALE`] $= 3/2$. At constant
+//! $\nu$ the coupled operator is $\sigma - \nu\nabla^2$ on the divergence-free fields that the
+//! projection leaves, while the block of $u_c$ has the symbol $\sigma + \nu(|\mathbf k|^2 +
+//! k_c^2)$: it answers a force with between ½ and 1 of the velocity. The marker forces, corrected
+//! through that answer and carried from step to step, then converge by factors $1 - \lambda$
+//! with $\lambda \in [1, 2]$ at large $\nu\Delta t/h^2$: down to $-1$, where a towed
+//! Herschel–Bulkley sphere's drag alternated by ±5 % at the stability step limit and settled into
+//! a cycle of ±0.4 % (docs/VALIDATION.md). The scale maps $\lambda$ into $[2/3, 4/3]$, factors
+//! within ±1/3. The Laplacian form $\sigma u_c - \sum_a \partial_a(\nu\,\partial_a u_c)$,
+//! exact there at constant $\nu$, removed the cycle too but let a velocity grow by 1.6 a step in
+//! the unbounded case at 16 cells per diameter; as the solve's preconditioner it took 196 CG
+//! iterations in a step of `bingham_contrast_1e6` (76 with the diagonal block).
 
 use super::strain_rate::{centre_box, edge_box, StaggeredScalar, StrainRate};
 use super::ViscousResponse;
@@ -72,6 +73,9 @@ use crate::solvers::{
     KrylovSystem, KrylovWork, Multigrid, MultigridSettings, SolveStats, Window,
 };
 
+/// The factor on the diagonal blocks' V-cycle as the forcing's response (module doc).
+pub const RESPONSE_SCALE: f64 = 1.5;
+
 /// Operators, preconditioners and work arrays of the coupled solve.
 #[derive(Debug, Clone)]
 pub struct CoupledViscous {
@@ -86,8 +90,6 @@ pub struct CoupledViscous {
     /// $2\nu = 2\mu/\rho$ at centres and edges [m²/s].
     twice_nu: StaggeredScalar,
     preconditioners: [DiffusionOperator; 3],
-    /// The form the preconditioners were last assembled in, and their $\sigma$.
-    blocks: (BlockForm, f64),
     multigrid: [Multigrid; 3],
     residual: [Field; 3],
     krylov: Krylov,
@@ -97,15 +99,6 @@ pub struct CoupledViscous {
     /// What the first step lags the viscosity from instead of the initial velocity (the
     /// midpoint of a previous try of it, `Simulation::step`).
     pub first_lag: Option<[Field; 3]>,
-}
-
-/// The viscosity on the normal derivative of a component's block (module doc).
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum BlockForm {
-    /// $2\nu$, as in the coupled operator's diagonal block: the solve's preconditioner.
-    Diagonal,
-    /// $\nu$, as on every other derivative: the forcing's response.
-    Laplacian,
 }
 
 /// The Krylov method of the solve and its work vectors: CG while the operator is symmetric,
@@ -189,7 +182,6 @@ impl CoupledViscous {
             strain: StrainRate::new(grid),
             twice_nu: StaggeredScalar::new(grid),
             preconditioners,
-            blocks: (BlockForm::Diagonal, 0.0),
             multigrid,
             residual: zero(),
             krylov: Krylov::for_grid(grid),
@@ -283,7 +275,23 @@ impl CoupledViscous {
         rhs: &[Field; 3],
         sigma: f64,
     ) -> SolveStats {
-        self.assemble_blocks(BlockForm::Diagonal, sigma);
+        for (c, preconditioner) in self.preconditioners.iter_mut().enumerate() {
+            for a in 0..3 {
+                let source = if a == c {
+                    &self.twice_nu.centre
+                } else {
+                    &self.twice_nu.edges[3 - a - c]
+                };
+                let scale = if a == c { 1.0 } else { 0.5 };
+                let target = preconditioner.coefficients_mut(a);
+                target
+                    .data
+                    .iter_mut()
+                    .zip(&source.data)
+                    .for_each(|(t, s)| *t = scale * s);
+            }
+            preconditioner.assemble(sigma);
+        }
 
         // r = b - A u0 with the second-order wall closure and the walls' own velocities.
         apply_operator(
@@ -333,52 +341,20 @@ impl CoupledViscous {
         fill_velocity_ghosts(grid, velocity);
         stats
     }
-
-    /// Assembles the preconditioners' blocks in `form` from the lagged viscosity, with `sigma`.
-    fn assemble_blocks(&mut self, form: BlockForm, sigma: f64) {
-        let normal = match form {
-            BlockForm::Diagonal => 1.0,
-            BlockForm::Laplacian => 0.5,
-        };
-        for (c, preconditioner) in self.preconditioners.iter_mut().enumerate() {
-            for a in 0..3 {
-                let source = if a == c {
-                    &self.twice_nu.centre
-                } else {
-                    &self.twice_nu.edges[3 - a - c]
-                };
-                let scale = if a == c { normal } else { 0.5 };
-                let target = preconditioner.coefficients_mut(a);
-                target
-                    .data
-                    .iter_mut()
-                    .zip(&source.data)
-                    .for_each(|(t, s)| *t = scale * s);
-            }
-            preconditioner.assemble(sigma);
-        }
-        self.blocks = (form, sigma);
-    }
-
-    /// The blocks of the forcing's response: the last solve's, in their Laplacian form.
-    fn laplacian_blocks(&mut self) {
-        if let (BlockForm::Diagonal, sigma) = self.blocks {
-            self.assemble_blocks(BlockForm::Laplacian, sigma);
-        }
-    }
 }
 
-/// One symmetric V-cycle per component of the Laplacian-form blocks of the last
-/// [`CoupledViscous::solve`] (with its $\sigma$ and viscosity): the coupled $H^{-1}$ on
-/// divergence-free fields at constant viscosity (module doc).
+/// One symmetric V-cycle per component of the diagonal blocks of the last
+/// [`CoupledViscous::solve`] (its preconditioner, with its $\sigma$ and viscosity), times
+/// [`RESPONSE_SCALE`]: spectrally equivalent to the coupled $H^{-1}$ at any viscosity contrast.
 impl ViscousResponse for CoupledViscous {
     fn respond(&mut self, force: &[Field; 3], response: &mut [Field; 3]) {
-        self.laplacian_blocks();
         symmetric_cycles_from_zero(&mut self.multigrid, &self.preconditioners, force, response);
+        for field in response.iter_mut() {
+            field.data.iter_mut().for_each(|v| *v *= RESPONSE_SCALE);
+        }
     }
 
     fn respond_near(&mut self, force: &[Field; 3], response: &mut [Field; 3], near: &[Window; 3]) {
-        self.laplacian_blocks();
         symmetric_cycles_from_zero_near(
             &mut self.multigrid,
             &self.preconditioners,
@@ -386,6 +362,16 @@ impl ViscousResponse for CoupledViscous {
             response,
             near,
         );
+        for (field, window) in response.iter_mut().zip(near) {
+            for k in window[2].0..=window[2].1 {
+                for j in window[1].0..=window[1].1 {
+                    let row = field.index(0, j, k);
+                    field.data[row + window[0].0..=row + window[0].1]
+                        .iter_mut()
+                        .for_each(|v| *v *= RESPONSE_SCALE);
+                }
+            }
+        }
     }
 }
 

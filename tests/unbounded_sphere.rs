@@ -13,7 +13,6 @@ fn unbounded(reynolds: f64, duration: f64) -> String {
     format!("kind = \"towed\"\n[towed]\nreynolds = {reynolds}\nunbounded = true\nfar_field = 4\nduration = {duration}\n[output]\nseries_every = 1\n")
 }
 
-/// The column of `name` in a CSV's header.
 /// The resolved `case` run for 30 steps (instead of its `end_time` line) at the stability limit.
 fn thirty_stability_steps(case: &str, end_time: &str) -> String {
     let resolved = settle::config::Input::from_toml(case, "case")
@@ -28,6 +27,7 @@ fn thirty_stability_steps(case: &str, end_time: &str) -> String {
     text
 }
 
+/// The column of `name` in a CSV's header.
 fn column(header: &[String], name: &str) -> usize {
     header.iter().position(|h| h == name).unwrap()
 }

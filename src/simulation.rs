@@ -26,6 +26,11 @@
 //! of each other or after 10 tries. It converges in 3–4 tries to a drag that then wanders by
 //! ±1 % (the regularised plug's own sensitivity); a fluid that starts at rest takes two.
 //!
+//! With a `[frame]` the grid follows one free sphere (`particles::frame`): each step it
+//! translates at the velocity that keeps the sphere's markers at the sphere's starting place on
+//! the grid, the fluid is advected relative to it, and after the rigid-body update the spheres'
+//! positions are moved back by the grid's travel.
+//!
 //! With `[contacts]` the rigid-body update is the discrete element method's (`dem`): the
 //! hydrodynamic loads of the fluid step are frozen while the spheres take as many equal
 //! sub-steps as the Hertz contact time and the lubrication correction need (velocity Verlet,
@@ -44,7 +49,7 @@ use crate::dem::{ContactState, Dem, Lubricant, Lubrication, Overlap, DEFAULT_ROU
 use crate::fluid::{Both, FluidSolver, FluidState, MeanFlow, StepLimit, StepStats, UniformStream};
 use crate::grid::{Field, Grid};
 use crate::ibm::{ForcingState, ForcingStats, ImmersedSpheres};
-use crate::particles::{advance, HydrodynamicLoad, Motion, Particle};
+use crate::particles::{advance, HydrodynamicLoad, Motion, Particle, SphereFrame};
 use nalgebra::Vector3;
 use std::time::Instant;
 
@@ -89,6 +94,8 @@ pub struct Simulation {
     /// The contacts and their lubrication, if the case has them.
     dem: Option<(Dem, Lubrication)>,
     gravity: Vector3<f64>,
+    /// The grid's frame, if it follows a sphere (`particles::frame`).
+    frame: Option<SphereFrame>,
 }
 
 /// Everything a [`Simulation`] carries from one step to the next, and nothing it rebuilds from
@@ -104,6 +111,7 @@ pub struct SimulationState {
     pub forcing: Option<ForcingState>,
     pub contacts: Option<ContactState>,
     pub driving_acceleration: f64,
+    pub frame: Option<SphereFrame>,
 }
 
 /// What a coupled step did.
@@ -170,6 +178,9 @@ impl Simulation {
             driving_acceleration: 0.0,
             body_acceleration: case.fluid.acceleration,
             gravity: Vector3::from(case.gravity),
+            frame: case
+                .frame
+                .map(|sphere| SphereFrame::new(sphere, &case.particles)),
         }
     }
 
@@ -183,6 +194,7 @@ impl Simulation {
             forcing: self.ibm.as_ref().map(ImmersedSpheres::save),
             contacts: self.dem.as_ref().map(|(dem, _)| dem.save()),
             driving_acceleration: self.driving_acceleration,
+            frame: self.frame,
         }
     }
 
@@ -234,11 +246,23 @@ impl Simulation {
         self.particles = saved.particles;
         self.loads = saved.loads;
         self.driving_acceleration = saved.driving_acceleration;
+        if saved.frame.is_some() != self.frame.is_some() {
+            return Err("the checkpoint and the case differ in following a sphere".into());
+        }
+        self.frame = saved.frame;
+        if let Some(frame) = &self.frame {
+            self.solver.grid.velocity = frame.velocity.into();
+        }
         Ok(())
     }
 
     pub fn grid(&self) -> &Grid {
         &self.solver.grid
+    }
+
+    /// The grid's frame, if it follows a sphere.
+    pub fn frame(&self) -> Option<&SphereFrame> {
+        self.frame.as_ref()
     }
 
     /// Markers over all spheres.
@@ -254,14 +278,16 @@ impl Simulation {
 
     /// The step of the fluid under `limit` (`fluid::time_step`), bounded as
     /// [`Self::cfl_time_step`] is by the spheres: their markers cross at most `cfl` cells a
-    /// step whatever the limit.
+    /// step whatever the limit (at their speed relative to the grid).
     pub fn time_step(&self, cfl: f64, limit: StepLimit, dt_max: Option<f64>) -> Option<f64> {
         let fluid = self.solver.time_step(&self.state, cfl, limit, dt_max);
         let grid = self.grid();
         let h_min = grid.spacing.iter().cloned().fold(f64::INFINITY, f64::min);
         let fluid_density = self.solver.properties.density;
         let bounds = self.particles.iter().filter_map(|p| {
-            let rate: f64 = (0..3).map(|a| p.velocity[a].abs() / grid.spacing[a]).sum();
+            let rate: f64 = (0..3)
+                .map(|a| (p.velocity[a] - grid.velocity[a]).abs() / grid.spacing[a])
+                .sum();
             let moving = (rate > 0.0).then(|| cfl / rate);
             let acceleration = match p.motion {
                 Motion::Free => (1.0 - fluid_density / p.density).abs() * self.gravity.norm(),
@@ -352,6 +378,10 @@ impl Simulation {
         for p in &mut self.particles {
             p.release_if_due(self.state.time);
         }
+        let frame_velocity = self.frame.map(|f| f.velocity_over(&self.particles, dt));
+        if let Some(v) = frame_velocity {
+            self.solver.grid.velocity = v.into();
+        }
         ibm.follow(&self.solver.grid, &self.particles, dt);
         let following = clock.elapsed().as_secs_f64();
         let fluid = match self.stream.as_mut() {
@@ -393,6 +423,9 @@ impl Simulation {
                     }
                 }
             }
+        }
+        if let (Some(frame), Some(v)) = (self.frame.as_mut(), frame_velocity) {
+            frame.carry(&mut self.particles, v, dt);
         }
         self.hold_mean_flow(dt);
         CoupledStats {

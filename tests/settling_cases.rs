@@ -25,6 +25,12 @@ fn towed(reynolds: f64) -> String {
     format!("kind = \"towed\"\n[towed]\nreynolds = {reynolds}\nlength = 8\nwidth = 4\n[output]\nseries_every = 10\n")
 }
 
+/// A Newtonian sphere settling through unbounded fluid on a grid that follows it, the far
+/// field `far_field` diameters away.
+fn falling(galileo: f64, density_ratio: f64, far_field: f64) -> String {
+    format!("kind = \"settling-column\"\n[settling]\ndensity_ratio = {density_ratio}\ngalileo = {galileo}\nunbounded = true\nfar_field = {far_field}\n[output]\nseries_every = 10\n")
+}
+
 /// A Newtonian sphere held in an unbounded stream, its far field `far_field` diameters away.
 fn unbounded(reynolds: f64, far_field: f64) -> String {
     format!("kind = \"towed\"\n[towed]\nreynolds = {reynolds}\nunbounded = true\nfar_field = {far_field}\n[output]\nseries_every = 10\n")
@@ -62,6 +68,7 @@ fn a_dimensionless_case_is_written_back_in_full_and_reads_back_the_same() {
             towed(5.0).replace("[output]", "bingham = 2.0\nflow_index = 0.6\n[output]"),
         ),
         ("unbounded", unbounded(1.0, 25.0)),
+        ("falling", falling(10.0, 2.0, 25.0)),
     ] {
         let case = Input::from_toml(&text, name).unwrap();
         let resolved = case.to_toml();
@@ -86,6 +93,24 @@ fn a_dimensionless_case_is_written_back_in_full_and_reads_back_the_same() {
         assert!((case.particles[0].position[a] / d - 25.0).abs() < 1e-12);
     }
     assert_eq!(case.grid.free_stream(), Some([0.1, 0.0, 0.0]));
+    // The falling sphere: the same grid, the fluid at rest on every face but the wake's, the
+    // top for a heavy sphere and the bottom for a light one, and the grid following the sphere.
+    for (ratio, wake) in [(2.0, [2, 1]), (0.5, [2, 0])] {
+        let text = falling(10.0, ratio, 25.0);
+        let Input::Coupled(case) = Input::from_toml(&text, "falling").unwrap() else {
+            panic!("a coupled case");
+        };
+        assert_eq!(case.grid.cells, [16 + 2 * 31; 3]);
+        assert_eq!(case.frame, Some(0));
+        assert_eq!(case.grid.free_stream(), Some([0.0; 3]));
+        assert_eq!(case.body_force, [0.0; 3]);
+        for (a, sides) in case.grid.boundaries.iter().enumerate() {
+            for (side, face) in sides.iter().enumerate() {
+                let outflow = face.kind() == settle::grid::BoundaryKind::Outflow;
+                assert_eq!(outflow, [a, side] == wake, "{ratio}: face {a} {side}");
+            }
+        }
+    }
     // The inputs come back as the groups they define.
     let Input::Coupled(case) = Input::from_toml(&column(10.0, 0.02), "column").unwrap() else {
         panic!("a coupled case");
@@ -187,6 +212,46 @@ fn kinds_refuse_what_they_cannot_run() {
             "a core smaller than the sphere's kernels",
             unbounded(1.0, 25.0).replace("[output]", "core = 1.25\n[output]"),
             "towed.core must be at least 1.5 d at 8 cells per diameter",
+        ),
+        (
+            "a falling sphere given a column's width",
+            falling(10.0, 2.0, 25.0).replace("[output]", "width = 8\n[output]"),
+            "settling.width must be left out with unbounded = true",
+        ),
+        (
+            "a far field for a periodic column",
+            base.replace("[output]", "far_field = 25\n[output]"),
+            "settling.far_field must be given only with unbounded = true",
+        ),
+        (
+            "an unbounded box",
+            base.replace("settling-column", "settling-box")
+                .replace("width = 4\nheight = 8\n", "unbounded = true\n"),
+            "settling.unbounded must be given only with kind = \"settling-column\"",
+        ),
+        (
+            "a grid that follows a second sphere",
+            Input::from_toml(&falling(10.0, 2.0, 4.0), "falling")
+                .unwrap()
+                .to_toml()
+                .replace("follow = 0", "follow = 1"),
+            "frame.follow must be 0, the index of the case's only sphere",
+        ),
+        (
+            "a grid that follows a held sphere",
+            Input::from_toml(&falling(10.0, 2.0, 4.0), "falling")
+                .unwrap()
+                .to_toml()
+                .replace("motion = \"free\"", "motion = \"fixed\""),
+            "particles[0].motion must be \"free\" for the sphere the grid follows",
+        ),
+        (
+            "a grid that follows a sphere past a wall",
+            Input::from_toml(&falling(10.0, 2.0, 4.0), "falling")
+                .unwrap()
+                .to_toml()
+                .replace("z_max = \"outflow\"", "z_max = \"wall\""),
+            "boundary must be free-stream or outflow on every face with a [frame]",
         ),
         (
             "a landing for a column",

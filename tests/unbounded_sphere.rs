@@ -1,10 +1,13 @@
 //! The sphere held in an unbounded stream (issue 21): the `towed` kind with `unbounded = true`
 //! runs through `settle run` with its sphere held in the stream, and the stability step limit
-//! runs the same sphere stably at CFL numbers near a hundred.
+//! runs the same sphere stably at CFL numbers near a hundred; a sphere falling on a grid that
+//! follows it (`[frame]`) moves as on a grid at rest.
 
 mod common;
 
 use common::{read_csv, run_case};
+use settle::config::{Case, Input};
+use settle::simulation::Simulation;
 use std::f64::consts::PI;
 
 /// Re `reynolds` at 8 cells per diameter with the far field 4 d away (44³ cells), for
@@ -15,9 +18,7 @@ fn unbounded(reynolds: f64, duration: f64) -> String {
 
 /// The resolved `case` run for 30 steps (instead of its `end_time` line) at the stability limit.
 fn thirty_stability_steps(case: &str, end_time: &str) -> String {
-    let resolved = settle::config::Input::from_toml(case, "case")
-        .unwrap()
-        .to_toml();
+    let resolved = Input::from_toml(case, "case").unwrap().to_toml();
     let text = resolved.replacen(end_time, "steps = 30\n", 1).replacen(
         "step_limit = \"cfl\"",
         "step_limit = \"stability\"",
@@ -157,4 +158,63 @@ fn a_yield_stress_sphere_held_at_the_stability_limit_approaches_its_drag_without
             k + 3
         );
     }
+}
+
+/// A sphere of density ratio 2 released from rest at Ga 100 with its far field 3 d away
+/// (36³ cells at 8 cells per diameter): the resolved case on a grid that follows it, and the
+/// same case on a grid at rest.
+fn released_in_and_out_of_its_frame() -> (Case, Case) {
+    let text = "kind = \"settling-column\"\n[settling]\ndensity_ratio = 2.0\ngalileo = 100.0\nunbounded = true\nfar_field = 3\n";
+    let Input::Coupled(frame) = Input::from_toml(text, "frame").unwrap() else {
+        panic!("a coupled case");
+    };
+    let lab_text = frame
+        .to_toml()
+        .split("\n[terminal]")
+        .next()
+        .unwrap()
+        .replacen("kind = \"settling-column\"\n", "", 1)
+        .replacen("[frame]\nfollow = 0\n", "", 1);
+    assert!(!lab_text.contains("[frame]") && !lab_text.contains("kind ="));
+    let Input::Coupled(lab) = Input::from_toml(&lab_text, "lab").unwrap() else {
+        panic!("a coupled case");
+    };
+    (*frame, *lab)
+}
+
+/// The sphere's frame is the lab seen from the sphere: released from rest, a sphere on a grid
+/// that follows it accelerates as the same sphere on a grid at rest. Over 80 steps of 1 ms
+/// (to 0.15 m/s, Re ≈ 50) the lab's sphere crosses about 6 cells and the frame's stays where
+/// it started on its grid (within 0.01 h: the half step's velocity change). Their velocities
+/// agree within 1 %: the two differ as a moving and a fixed immersed boundary do (the moving
+/// one's time-step error is 0.3–0.7 % at τ/20, docs/VALIDATION.md; here 0.35 % at step 60).
+/// With the advection not taken relative to the grid the frame's sphere is 1.2 % slow by step
+/// 60 and the test fails at step 57 (checked).
+#[test]
+fn a_sphere_falling_on_a_grid_that_follows_it_accelerates_as_on_a_grid_at_rest() {
+    let (frame_case, lab_case) = released_in_and_out_of_its_frame();
+    let (mut frame, mut lab) = (Simulation::new(&frame_case), Simulation::new(&lab_case));
+    let (h, home) = (frame_case.grid.spacing[0], frame_case.particles[0].position);
+    let dt = 1e-3;
+    for step in 1..=80 {
+        frame.step(dt);
+        lab.step(dt);
+        let (falling, at_rest) = (&frame.particles[0], &lab.particles[0]);
+        let ratio = falling.velocity.z / at_rest.velocity.z;
+        assert!(
+            (ratio - 1.0).abs() < 0.01,
+            "step {step}: {} m/s in the frame, {} m/s in the lab",
+            falling.velocity.z,
+            at_rest.velocity.z
+        );
+        let off_home = (falling.position - home).norm() / h;
+        assert!(off_home < 0.01, "step {step}: {off_home} h from home");
+    }
+    let travel = frame.frame().unwrap().travel.z / h;
+    let lab_travel = (lab.particles[0].position.z - home.z) / h;
+    assert!(lab_travel < -5.0, "the lab's sphere fell {lab_travel} h");
+    assert!(
+        (travel / lab_travel - 1.0).abs() < 0.01,
+        "the grid travelled {travel} h, the lab's sphere {lab_travel} h"
+    );
 }

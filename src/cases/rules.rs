@@ -82,6 +82,15 @@ pub fn check(kind: Kind, case: &Case, file: &str) -> Result<(), CaseError> {
                 ));
             }
         }
+        Kind::SettlingColumn if case.frame.is_some() => {
+            if case.body_force.iter().any(|&b| b != 0.0) {
+                return Err(fail(
+                    "fluid.body_force",
+                    kind_rule("be zero with a [frame] (the lab's fluid is at rest far away; its weight is the hydrostatic pressure's)"),
+                    format!("{:?}", case.body_force),
+                ));
+            }
+        }
         Kind::SettlingColumn | Kind::Suspension => {
             if !(0..3).all(|a| case.grid.is_periodic(a)) {
                 return Err(fail(

@@ -14,6 +14,15 @@
 //! $d/W$; docs/VALIDATION.md gives it), and the same box with the sphere held in a stream is the
 //! `towed` case.
 //!
+//! With `unbounded = true` the sphere settles instead through the lab's fluid at rest, on a
+//! grid that follows it (`[frame]`, `particles::frame`): the domain of `cases::unbounded`, a
+//! uniform core of `core` diameters (default 2) at `cells_per_diameter` stretched (ratio ≤
+//! `max_ratio`, default 1.1) to faces `far_field` diameters (default 25) from the sphere, the
+//! fluid at rest on the free-stream faces and leaving through the outflow face in the wake (the
+//! top for a heavy sphere, the bottom for a light one). The fluid's weight is the hydrostatic
+//! pressure's, with no body force, and the settling velocity is the sphere's own, $U = U_p$:
+//! there are no images, so no confinement, however far the sphere falls.
+//!
 //! With `kind = "settling-box"` the same table gives a `settling-box` instead: a closed box of
 //! $W \times W \times H$ diameters (default $8 \times 8 \times 16$), walls at rest on every face, no
 //! body force, the sphere on the box's axis `release_height` diameters above the floor, and the
@@ -28,6 +37,7 @@
 
 use super::contact_material::ContactInputs;
 use super::regularisation::{Fluid, RegularisationInputs};
+use super::unbounded::Unbounded;
 use super::{
     axis_cells, float3, invalid, non_negative, periodic_box, positive, positive_or, read_inputs,
     resolution, sphere, table, time_table, walled_box, Kind,
@@ -57,6 +67,12 @@ struct Inputs {
     /// A box only: the contacts of its landing.
     #[serde(flatten)]
     contact: ContactInputs,
+    /// A column only: the sphere in the lab's unbounded fluid, on a grid that follows it.
+    #[serde(default)]
+    unbounded: bool,
+    far_field: Option<f64>,
+    core: Option<f64>,
+    max_ratio: Option<f64>,
 }
 
 /// The inputs every settling case shares, one sphere or many: its groups, regularisation and
@@ -201,6 +217,29 @@ pub(super) fn generate(inputs: Value, kind: Kind, file: &str) -> Result<toml::Ta
     let key = |name: &str| format!("{SETTLING_TABLE}.{name}");
     let inputs: Inputs = read_inputs(inputs, SETTLING_TABLE, file)?;
     let is_box = kind == Kind::SettlingBox;
+    let unbounded_only = [
+        ("far_field", inputs.far_field.is_some()),
+        ("core", inputs.core.is_some()),
+        ("max_ratio", inputs.max_ratio.is_some()),
+    ];
+    if let Some((name, _)) = unbounded_only.iter().find(|(_, given)| *given) {
+        if !inputs.unbounded {
+            return Err(invalid(
+                &key(name),
+                "be given only with unbounded = true",
+                "a value",
+                file,
+            ));
+        }
+    }
+    if is_box && inputs.unbounded {
+        return Err(invalid(
+            &key("unbounded"),
+            "be given only with kind = \"settling-column\" (a box is closed)",
+            true,
+            file,
+        ));
+    }
     let box_only = [
         ("release_height", inputs.release_height.is_some()),
         ("restitution", inputs.contact.restitution.is_some()),
@@ -217,6 +256,9 @@ pub(super) fn generate(inputs: Value, kind: Kind, file: &str) -> Result<toml::Ta
     }
     let settling = resolve_groups(&inputs.groups, SETTLING_TABLE, file)?;
     let per_d = resolution(inputs.cells_per_diameter, SETTLING_TABLE, file)?;
+    if inputs.unbounded {
+        return unbounded(&inputs, settling, per_d, file);
+    }
     let width = positive_or(SETTLING_TABLE, "width", inputs.width, DEFAULT_WIDTH, file)?;
     let default_height = if is_box {
         DEFAULT_BOX_HEIGHT
@@ -313,4 +355,84 @@ pub(super) fn generate(inputs: Value, kind: Kind, file: &str) -> Result<toml::Ta
         }
     }
     Ok(keys)
+}
+
+/// The case keys of a sphere settling through unbounded fluid on a grid that follows it (see
+/// the module doc).
+fn unbounded(
+    inputs: &Inputs,
+    settling: Settling,
+    per_d: f64,
+    file: &str,
+) -> Result<toml::Table, CaseError> {
+    let key = |name: &str| format!("{SETTLING_TABLE}.{name}");
+    for (name, given) in [
+        ("width", inputs.width.is_some()),
+        ("height", inputs.height.is_some()),
+    ] {
+        if given {
+            return Err(invalid(
+                &key(name),
+                "be left out with unbounded = true (far_field and core set the domain)",
+                "a value",
+                file,
+            ));
+        }
+    }
+    let duration = positive_or(
+        SETTLING_TABLE,
+        "duration",
+        inputs.duration,
+        DEFAULT_DURATION,
+        file,
+    )?;
+    let far = Unbounded::new(
+        inputs.far_field,
+        inputs.core,
+        inputs.max_ratio,
+        SETTLING_TABLE,
+        file,
+    )?;
+    let Settling {
+        diameter: d,
+        fluid_density: rho_f,
+        particle_density: rho_p,
+        gravity: g,
+        velocity_scale: u_g,
+        reference_viscosity,
+        fluid: mut fluid_table,
+    } = settling;
+    // The wake trails above a heavy sphere, below a light one.
+    let wake = if rho_p > rho_f { "z_max" } else { "z_min" };
+    let (tables, centre) = far.domain(
+        d,
+        per_d,
+        [0.0; 3],
+        wake,
+        &key("cells_per_diameter"),
+        &key("core"),
+        file,
+    )?;
+    let [domain, boundary] = tables;
+    fluid_table.insert("gravity".into(), float3([0.0, 0.0, -g]));
+    Ok(table([
+        domain,
+        boundary,
+        ("fluid", Value::Table(fluid_table)),
+        (
+            "time",
+            time_table(
+                duration * d / u_g,
+                relaxation_time(d, rho_p, rho_f, reference_viscosity),
+                inputs.steps_per_relaxation,
+                SETTLING_TABLE,
+                file,
+            )?,
+        ),
+        ("particles", sphere(d, rho_p, centre, "free")),
+        (
+            "frame",
+            Value::Table(table([("follow", Value::Integer(0))])),
+        ),
+    ]))
 }

@@ -203,8 +203,15 @@ fn unbounded(
         TOWED_TABLE,
         file,
     )?;
-    let (tables, centre) =
-        far.domain(d, per_d, u, &key("cells_per_diameter"), &key("core"), file)?;
+    let (tables, centre) = far.domain(
+        d,
+        per_d,
+        [u, 0.0, 0.0],
+        "x_max",
+        &key("cells_per_diameter"),
+        &key("core"),
+        file,
+    )?;
     let [domain, boundary] = tables;
     let time = table([("end_time", Value::Float(duration * d / u))]);
     Ok(table([

@@ -1,8 +1,10 @@
 //! The domain of one sphere in an unbounded fluid: a cube of `core` diameters of uniform cells,
 //! $h = d/$`cells_per_diameter`, centred on the sphere, and cells growing geometrically from it
-//! to faces `far_field` diameters $L$ from the sphere's centre along every axis. The stream
-//! $\mathbf U = U\hat{\mathbf x}$ enters through the free-stream faces (upstream and the four
-//! lateral ones) and leaves through the outflow face downstream.
+//! to faces `far_field` diameters $L$ from the sphere's centre along every axis. The fluid
+//! enters through the free-stream faces (upstream and the four lateral ones), which give the
+//! far field's velocity, and leaves through the outflow face downstream: for a towed sphere
+//! the stream $\mathbf U = U\hat{\mathbf x}$ past it, for a settling one the lab's fluid at rest,
+//! the wake's face on the side the sphere leaves behind.
 //!
 //! Each side of the core gets the fewest cells that reach the far field at ratio
 //! $r$ = `max_ratio`, $N = \lceil \ln(1 + \ell (r - 1)/(h r)) / \ln r \rceil$ with
@@ -80,13 +82,15 @@ impl Unbounded {
     }
 
     /// The `[domain]` (with its core) and `[boundary]` tables for a sphere of diameter `d` [m]
-    /// at `per_d` cells per diameter in the stream `speed` [m/s] along $x$, and the sphere's
-    /// centre [m].
+    /// at `per_d` cells per diameter, the far field moving at `stream` [m/s] and the outflow
+    /// face `outflow` (`"x_max"`, …), and the sphere's centre [m].
+    #[allow(clippy::too_many_arguments)]
     pub(super) fn domain(
         &self,
         d: f64,
         per_d: f64,
-        speed: f64,
+        stream: [f64; 3],
+        outflow: &str,
         per_d_key: &str,
         core_key: &str,
         file: &str,
@@ -124,20 +128,19 @@ impl Unbounded {
             ("cells", int3([n; 3])),
             ("core", Value::Table(core)),
         ]);
-        let stream = || {
-            Value::Table(table([
-                ("type", Value::String("free-stream".into())),
-                ("velocity", float3([speed, 0.0, 0.0])),
-            ]))
+        let face = |name: &str| {
+            if name == outflow {
+                Value::String("outflow".into())
+            } else {
+                Value::Table(table([
+                    ("type", Value::String("free-stream".into())),
+                    ("velocity", float3(stream)),
+                ]))
+            }
         };
-        let boundary = table([
-            ("x_min", stream()),
-            ("x_max", Value::String("outflow".into())),
-            ("y_min", stream()),
-            ("y_max", stream()),
-            ("z_min", stream()),
-            ("z_max", stream()),
-        ]);
+        let boundary = table(
+            ["x_min", "x_max", "y_min", "y_max", "z_min", "z_max"].map(|name| (name, face(name))),
+        );
         let tables = [
             ("domain", Value::Table(domain)),
             ("boundary", Value::Table(boundary)),

@@ -42,6 +42,8 @@ pub struct Case {
     pub flow: Option<MeanFlow>,
     /// The contact model (spheres do not touch without one).
     pub contacts: Option<ContactSetup>,
+    /// The index of the sphere the grid follows (`[frame]`, `particles::frame`), if it does.
+    pub frame: Option<usize>,
 }
 
 /// The `[terminal]` table: a run of a kind stops once its result is steady (see
@@ -248,6 +250,9 @@ impl Case {
             }),
             flow: self.flow.map(|f| RawFlow {
                 mean_velocity: Some(f.velocity),
+            }),
+            frame: self.frame.map(|sphere| RawFrame {
+                follow: Some(sphere as i64),
             }),
             packing: None,
             particles: (!self.particles.is_empty()).then(|| {

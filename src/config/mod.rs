@@ -11,6 +11,7 @@ mod cell_counts;
 mod contacts;
 mod dem_case;
 mod error;
+mod frame;
 mod mean_flow;
 mod particles;
 mod raw;

@@ -20,6 +20,8 @@ pub struct RawCase {
     pub stream: Option<RawStream>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub flow: Option<RawFlow>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub frame: Option<RawFrame>,
     pub packing: Option<RawPacking>,
     pub particles: Option<Vec<RawParticle>>,
     pub contacts: Option<RawContacts>,
@@ -200,6 +202,13 @@ pub struct RawStream {
 #[serde(deny_unknown_fields)]
 pub struct RawFlow {
     pub mean_velocity: Option<[f64; 3]>,
+}
+
+/// `[frame]`: the grid follows a sphere.
+#[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RawFrame {
+    pub follow: Option<i64>,
 }
 
 #[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]

@@ -262,6 +262,7 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
     let contacts = super::contacts::contacts(&ck, raw, &grid, &particles, gravity, names, cutoff)?;
     let stream = super::stream::stream(&ck, raw.stream.as_ref(), &grid, &particles)?;
     let flow = super::mean_flow::mean_flow(&ck, raw.flow.as_ref(), &grid, stream.is_some())?;
+    let frame = super::frame::frame(&ck, raw, &grid, &particles)?;
     let moving_wall = grid
         .boundaries
         .iter()
@@ -306,6 +307,7 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
         stream,
         flow,
         contacts,
+        frame,
     };
     if let Some(kind) = kind {
         crate::cases::check(kind, &case, file)?;

@@ -117,12 +117,14 @@ pub fn kinetic_energy(grid: &Grid, velocity: &[Field; 3], density: f64) -> f64 {
     0.5 * density * sum * grid.cell_volume()
 }
 
-/// $\max |u_d|$ over each component's unknowns; NaN if any value is not finite.
+/// $\max |u_d - V_d|$ over each component's unknowns, relative to the grid's velocity
+/// $\mathbf V$ (zero for a grid at rest); NaN if any value is not finite.
 pub fn max_speed_per_axis(grid: &Grid, velocity: &[Field; 3]) -> [f64; 3] {
     std::array::from_fn(|c| {
         let layout = grid.face_layout(c);
         let (lo, hi) = layout.range[0];
         let field = &velocity[c];
+        let moving = grid.velocity[c];
         let rows = crate::parallel::map_rows(
             layout.rows_j(),
             layout.rows_k(),
@@ -133,7 +135,7 @@ pub fn max_speed_per_axis(grid: &Grid, velocity: &[Field; 3]) -> [f64; 3] {
                 if values.iter().any(|v| !v.is_finite()) {
                     f64::NAN
                 } else {
-                    values.iter().fold(0.0f64, |m, v| m.max(v.abs()))
+                    values.iter().fold(0.0f64, |m, v| m.max((v - moving).abs()))
                 }
             },
         );

@@ -9,9 +9,10 @@
 //! bound $\Delta t_\text{flow}$ is, by [`StepLimit`]:
 //!
 //! - `Advective`: the CFL step $C / \sum_d U_d / h_d$, with $U_d$ the largest speed along $d$ in
-//!   the field or of any wall or free stream and $h_d$ the narrowest cell along $d$ (on a
-//!   stretched grid the bound pairs the fastest flow anywhere with the core's cells, which is
-//!   where a sphere's fastest flow is). The viscosity never limits it.
+//!   the field or of any wall or free stream, relative to the grid (`Grid::velocity`), and
+//!   $h_d$ the narrowest cell along $d$ (on a stretched grid the bound pairs the fastest flow
+//!   anywhere with the core's cells, which is where a sphere's fastest flow is). The viscosity
+//!   never limits it.
 //! - `Stability`: the larger of the CFL step and $\kappa\,\nu / \sum_d U_d^2$, the largest step
 //!   at which SBDF2 (central advection extrapolated, viscosity implicit) is linearly stable
 //!   whatever the cell widths. For one Fourier mode of frozen-coefficient advection–diffusion,
@@ -67,14 +68,15 @@ pub enum StepLimit {
     LeastLaggedViscosity,
 }
 
-/// The largest speed along each axis in `velocity` or given at any face [m/s].
+/// The largest speed along each axis in `velocity` or given at any face, relative to the
+/// grid [m/s].
 pub fn largest_speeds(grid: &Grid, velocity: &[Field; 3]) -> [f64; 3] {
     let mut speed = max_speed_per_axis(grid, velocity);
     for sides in &grid.boundaries {
         for boundary in sides {
             let given = boundary.velocity();
             for d in 0..3 {
-                speed[d] = speed[d].max(given[d].abs());
+                speed[d] = speed[d].max((given[d] - grid.velocity[d]).abs());
             }
         }
     }

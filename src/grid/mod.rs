@@ -58,6 +58,12 @@ pub struct Grid {
     pub boundaries: [[Boundary; 2]; 3],
     /// The cell coordinates of each axis.
     pub axes: [AxisCoordinates; 3],
+    /// The velocity at which the grid translates through the lab [m/s]: zero for a grid at
+    /// rest, the sphere's for a grid that follows one (`particles::frame`). Velocities,
+    /// boundary values and positions on the grid are the lab's; what moves with the grid is
+    /// the place they are measured at, so advection carries $\mathbf u - \mathbf V$
+    /// (`fluid::advection`) and the CFL bound counts the speeds relative to it.
+    pub velocity: [f64; 3],
 }
 
 impl Grid {
@@ -76,6 +82,7 @@ impl Grid {
             axes: std::array::from_fn(|a| {
                 AxisCoordinates::uniform(cells[a], spacing[a], origin[a])
             }),
+            velocity: [0.0; 3],
         }
     }
 
@@ -92,6 +99,7 @@ impl Grid {
             origin,
             boundaries,
             axes,
+            velocity: [0.0; 3],
         }
     }
 

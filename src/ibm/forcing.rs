@@ -213,10 +213,13 @@ impl ImmersedSpheres {
     }
 
     /// Takes the spheres' velocities at the start of a step of `dt`, and places their markers
-    /// where those velocities take them by its end, $\mathbf X^n + \Delta t\,\mathbf U^n$.
+    /// where those velocities take them on the grid by its end, $\mathbf X^n + \Delta t\,
+    /// (\mathbf U^n - \mathbf V)$ with $\mathbf V$ the grid's velocity (`Grid::velocity`).
     pub fn follow(&mut self, grid: &Grid, particles: &[Particle], dt: f64) {
+        // Positions are the grid's: a translating grid carries the spheres back.
+        let grid_velocity = Vector3::from(grid.velocity);
         for (body, p) in self.bodies.iter_mut().zip(particles) {
-            let centre = p.position + dt * p.velocity;
+            let centre = p.position + dt * (p.velocity - grid_velocity);
             body.displacement = minimum_image(grid, centre - body.centre);
             body.centre = centre;
             body.velocity = p.velocity;

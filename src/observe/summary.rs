@@ -80,6 +80,10 @@ pub struct Outputs {
     /// Yielded-envelope extent along and across the motion, in diameters.
     pub envelope_along: Option<f64>,
     pub envelope_across: Option<f64>,
+    /// How far the grid travelled through the lab with the sphere it follows, in diameters
+    /// (a `[frame]` only; not a dataset column).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub frame_travel: Option<f64>,
 }
 
 /// The cost and end of the run.

@@ -1,13 +1,15 @@
 //! Rigid spheres: their state, their motion under the hydrodynamic load and gravity, their
-//! random placement, and the gaps between them and the walls.
+//! random placement, the gaps between them and the walls, and a grid that follows one.
 //!
 //! A sphere of diameter $d$ and density $\rho_p$ has volume $V_p = \pi d^3/6$, mass
 //! $m = \rho_p V_p$ and moment of inertia $J = m d^2/10$ about any axis through its centre.
 
+mod frame;
 mod gaps;
 mod placement;
 mod rigid_body;
 
+pub use frame::SphereFrame;
 pub use gaps::{closest_approach, minimum_image, Approach, Between};
 pub use placement::{place_random, species_counts, PlacementError, Species};
 pub use rigid_body::{advance, HydrodynamicLoad};

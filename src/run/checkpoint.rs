@@ -29,7 +29,7 @@ pub const CHECKPOINT_FILE: &str = "checkpoint.bin";
 const MAGIC: &[u8] = b"settle checkpoint\n";
 
 /// The layout of the file; a change to it or to any checkpointed type changes the version too.
-const FORMAT: u32 = 1;
+const FORMAT: u32 = 2;
 
 /// What identifies a checkpoint.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -451,7 +451,8 @@ pub fn run_case(
     }
     let envelope = report.last.map(|r| (r.envelope_along, r.envelope_across));
     let terminal = run.monitor.map(|m| m.terminal(case));
-    write_summary(out, &summarise(case, &report, terminal, envelope))?;
+    let travel = sim.frame().map(|frame| frame.travel.norm());
+    write_summary(out, &summarise(case, &report, terminal, envelope, travel))?;
     match std::fs::remove_file(&checkpoint_path) {
         Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(io_error(&checkpoint_path)(e)),
         _ => Ok(report),

@@ -10,12 +10,14 @@ use crate::rheology::{Rheology, ViscosityLaw};
 use nalgebra::Vector3;
 
 /// The summary of a run of `case` that ended as `report`, in `terminal` for a case of a kind,
-/// with the yielded envelope `envelope` [m] of its first sphere at the end.
+/// with the yielded envelope `envelope` [m] of its first sphere at the end and, on a grid that
+/// follows it, the grid's travel `frame_travel` [m].
 pub fn summarise(
     case: &Case,
     report: &RunReport,
     terminal: Option<Terminal>,
     envelope: Option<(f64, f64)>,
+    frame_travel: Option<f64>,
 ) -> Summary {
     // The sphere the groups are of: the largest (the first of them), the only one of a
     // single-sphere case.
@@ -56,7 +58,10 @@ pub fn summarise(
     };
     let diameter = first.map_or(f64::NAN, |p| p.diameter);
     let mut groups = SummaryGroups::default();
-    let mut outputs = Outputs::default();
+    let mut outputs = Outputs {
+        frame_travel: frame_travel.map(|travel| travel / diameter),
+        ..Outputs::default()
+    };
     if let (Some(kind), Some(t), Some(p)) = (case.kind, terminal, first) {
         let arrested = t.status == TerminalStatus::Arrested;
         if let Some(law) = law {

@@ -4,8 +4,10 @@
 //!   ($\hat{\mathbf g}$ for a heavy sphere, $-\hat{\mathbf g}$ for a light one)
 //!   relative to the mean velocity of the fluid outside it,
 //!   $U = U_p - \bar u_f$, $\bar u_f = (L^3\,\bar u - V_p U_p)/(L^3 - V_p)$ with $\bar u$ the
-//!   mean over the grid; the run stops when $U$ is steady over `window` relaxation times (and
-//!   at least `observe::MIN_WINDOW_SAMPLES` steps), or arrested as a suspension is (below).
+//!   mean over the grid (on a grid that follows the sphere, `[frame]`, relative to the far
+//!   field's free stream, $U = U_p - u_\infty$); the run stops when $U$ is steady over `window`
+//!   relaxation times (and at least `observe::MIN_WINDOW_SAMPLES` steps), or arrested as a
+//!   suspension is (below).
 //! - `settling-box`: the sphere lands on the bottom, so it has no steady state; the run goes to
 //!   its end time and reports the peak settling velocity.
 //! - `towed`: the drag $F = \mathbf F_h\cdot\hat{\mathbf U} - \rho_f V_p a$ (the hydrodynamic
@@ -132,9 +134,14 @@ impl Monitor {
     }
 
     /// The settling velocity of the spheres along the motion [m/s]: one sphere's relative to
-    /// the mean velocity of the fluid outside it, a suspension's (volume-weighted) in the
-    /// zero-volume-flux frame, the grid's mean velocity.
+    /// the mean velocity of the fluid outside it (on a grid that follows it, relative to the
+    /// far field's free stream), a suspension's (volume-weighted) in the zero-volume-flux
+    /// frame, the grid's mean velocity.
     fn settling_velocity(&self, case: &Case, sim: &Simulation) -> f64 {
+        if let (Some(frame), Some(stream)) = (sim.frame(), case.grid.free_stream()) {
+            let p = &sim.particles[frame.sphere];
+            return p.velocity.dot(&self.direction) - Vector3::from(stream).dot(&self.direction);
+        }
         let solid: f64 = sim.particles.iter().map(|p| p.volume()).sum();
         let motion: f64 = sim
             .particles

@@ -218,3 +218,51 @@ fn a_sphere_falling_on_a_grid_that_follows_it_accelerates_as_on_a_grid_at_rest()
         "the grid travelled {travel} h, the lab's sphere {lab_travel} h"
     );
 }
+
+/// The summary of the run `name` in `dir`.
+fn summary(dir: &std::path::Path, name: &str) -> serde_json::Value {
+    let text = std::fs::read_to_string(dir.join(name).join("summary.json")).unwrap();
+    serde_json::from_str(&text).unwrap()
+}
+
+/// A Newtonian sphere of density ratio 2 settles at Galileo number `galileo` through unbounded
+/// fluid on a grid that follows it (far field 10 d, 8 cells per diameter, `window` relaxation
+/// times of steady velocity); then the same sphere is held in a stream at the Re it settled at,
+/// on the same grid. Returns Re and both C_d (settling, towed).
+fn settling_and_towed_in_the_same_far_field(galileo: f64, window: f64) -> (f64, f64, f64) {
+    let dir = tempfile::tempdir().unwrap();
+    let falling = format!("kind = \"settling-column\"\n[settling]\ndensity_ratio = 2.0\ngalileo = {galileo}\nunbounded = true\nfar_field = 10\nduration = 600\n[terminal]\nwindow = {window}\n[output]\nseries_every = 10\n");
+    run_case(dir.path(), "falling", &falling);
+    let settled = summary(dir.path(), "falling");
+    assert_eq!(settled["status"], "steady", "{settled}");
+    let re = settled["groups"]["re"].as_f64().unwrap();
+    let towed = format!("kind = \"towed\"\n[towed]\nreynolds = {re}\nunbounded = true\nfar_field = 10\nduration = 200\n[output]\nseries_every = 10\n");
+    run_case(dir.path(), "towed", &towed);
+    let held = summary(dir.path(), "towed");
+    assert_eq!(held["status"], "steady", "{held}");
+    let cd = |s: &serde_json::Value| s["groups"]["cd"].as_f64().unwrap();
+    eprintln!(
+        "Ga {galileo}: Re {re}, C_d settling {}, towed {}",
+        cd(&settled),
+        cd(&held)
+    );
+    (re, cd(&settled), cd(&held))
+}
+
+/// Issue 21's validation of the sphere's frame: a sphere settling in its frame has the drag of
+/// the sphere towed at its Reynolds number, within 1 %, at Ga 10 (Re ≈ 2) and Ga 100
+/// (Re ≈ 90, a steady axisymmetric wake): the same flow seen from the sphere (Galilean
+/// invariance), on the same grid and far field. Long (tens of minutes on two cores; measured
+/// figures in docs/VALIDATION.md): `cargo test --release --test unbounded_sphere -- --ignored
+/// settling_in_its_frame`.
+#[test]
+#[ignore]
+fn a_sphere_settling_in_its_frame_has_the_drag_of_the_sphere_towed_at_its_re() {
+    for (galileo, window) in [(10.0, 20.0), (100.0, 5.0)] {
+        let (re, settling, towed) = settling_and_towed_in_the_same_far_field(galileo, window);
+        assert!(
+            (settling / towed - 1.0).abs() < 0.01,
+            "Ga {galileo}, Re {re}: C_d {settling} settling against {towed} towed"
+        );
+    }
+}

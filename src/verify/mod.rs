@@ -2,6 +2,7 @@
 //! one measured figure with the reference value. `settle verify` prints them; the integration
 //! tests in `tests/` call the same functions and assert the same criteria.
 
+mod bingham_sphere;
 mod cavity;
 mod channel;
 mod held_sphere;
@@ -13,6 +14,7 @@ mod wall_rebound;
 mod yield_stress;
 mod zick_homsy;
 
+pub use bingham_sphere::bingham_unbounded_bound;
 pub use cavity::{ghia_re1000_centreline, ghia_re100_centreline, GHIA_RE1000_U, GHIA_RE100_U};
 pub use channel::{
     couette_profile, couette_stretched_profile, free_slip_half_channel, poiseuille_profile,
@@ -369,6 +371,12 @@ pub fn registry() -> Vec<Case> {
             quick: false,
             summary: "C_d of a sphere held in an unbounded stream at Re 1, 10, 20, 100 (d/h 16, far field 25 d) within 1.5 % of Clift–Grace–Weber",
             run: clift_grace_weber_unbounded,
+        },
+        Case {
+            name: "bingham_unbounded_bound",
+            quick: false,
+            summary: "creeping sphere towed through a Bingham fluid in an unbounded stream at Bi 1, 10, 100, 1000 (Re 0.01, d/h 8, stability step limit): X above Beris' rigorous bound 0.98 (1 + 1.1655 Bi), plastic drag extrapolated within 5 % of 13.99",
+            run: bingham_sphere::bingham_unbounded_bound_dh8,
         },
         Case {
             name: "unbounded_sphere_resolution",

@@ -14,6 +14,7 @@
 use super::{clift_grace_weber, Outcome};
 use crate::cases::Kind;
 use crate::config::{Case, Input, StepControl, StopControl};
+use crate::observe::flow_law;
 use crate::run::{Monitor, TerminalStatus};
 use crate::simulation::Simulation;
 use std::f64::consts::PI;
@@ -28,6 +29,8 @@ pub const STABILITY_STEPS: u64 = 400;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct UnboundedSphere {
     pub reynolds: f64,
+    /// Bi = τ_y d/(μ_p U) of a Bingham fluid (0: Newtonian), the kind's regularisation.
+    pub bingham: f64,
     pub cells_per_diameter: usize,
     /// Distance from the sphere's centre to every face [d].
     pub far_field: f64,
@@ -35,6 +38,8 @@ pub struct UnboundedSphere {
     pub core: f64,
     /// The stability step limit, or the CFL step (the kind's).
     pub stability: bool,
+    /// The relative spread of the drag over the window that counts as steady.
+    pub tolerance: f64,
 }
 
 /// What one run measured.
@@ -42,7 +47,7 @@ pub struct UnboundedSphere {
 pub struct UnboundedDrag {
     /// The steady drag [N] (the window mean), or the last one when not steady.
     pub drag: f64,
-    /// $F/(3\pi\mu d U)$.
+    /// $F/(3\pi\mu d U)$ ($\mu_p$ for a Bingham fluid).
     pub stokes_ratio: f64,
     /// $C_d$.
     pub drag_coefficient: f64,
@@ -60,18 +65,25 @@ impl UnboundedSphere {
     pub fn new(reynolds: f64, cells_per_diameter: usize, far_field: f64) -> Self {
         UnboundedSphere {
             reynolds,
+            bingham: 0.0,
             cells_per_diameter,
             far_field,
             core: 2.0,
             stability: false,
+            tolerance: STEADY_TOLERANCE,
         }
     }
 
     /// The case file text (the kind's reference scales: d = 10 mm, ρ = 1000 kg/m³, U = 0.1 m/s).
     pub fn case_toml(&self) -> String {
         format!(
-            "kind = \"towed\"\n[towed]\nreynolds = {}\nunbounded = true\ncells_per_diameter = {}\nfar_field = {}\ncore = {}\n[terminal]\ntolerance = {STEADY_TOLERANCE:e}\n",
-            self.reynolds, self.cells_per_diameter, self.far_field, self.core
+            "kind = \"towed\"\n[towed]\nreynolds = {}\nbingham = {}\nunbounded = true\ncells_per_diameter = {}\nfar_field = {}\ncore = {}\n[terminal]\ntolerance = {:e}\n",
+            self.reynolds,
+            self.bingham,
+            self.cells_per_diameter,
+            self.far_field,
+            self.core,
+            self.tolerance
         )
     }
 
@@ -117,7 +129,9 @@ impl UnboundedSphere {
         }
         let terminal = monitor.terminal(&case);
         let p = &case.particles[0];
-        let mu = case.fluid.rheology.constant_viscosity().expect("Newtonian");
+        let mu = flow_law(&case.fluid.rheology)
+            .expect("a power-law form")
+            .consistency;
         let u = terminal.velocity;
         UnboundedDrag {
             drag: terminal.drag,
@@ -134,10 +148,15 @@ impl UnboundedSphere {
 }
 
 /// One line of figures for a run.
-fn describe(run: &UnboundedSphere, drag: &UnboundedDrag) -> String {
+pub(super) fn describe(run: &UnboundedSphere, drag: &UnboundedDrag) -> String {
     format!(
-        "Re {} d/h {} far field {} d{}: X = {:.5}, C_d = {:.5}, {} cells, {} steps to t = {:.1} d/U{}, {:.0} s",
+        "Re {}{} d/h {} far field {} d{}: X = {:.5}, C_d = {:.5}, {} cells, {} steps to t = {:.1} d/U{}, {:.0} s",
         run.reynolds,
+        if run.bingham > 0.0 {
+            format!(" Bi {}", run.bingham)
+        } else {
+            String::new()
+        },
         run.cells_per_diameter,
         run.far_field,
         if run.stability { " (stability step)" } else { "" },

@@ -256,8 +256,27 @@ pub(super) fn generate(inputs: Value, kind: Kind, file: &str) -> Result<toml::Ta
     }
     let settling = resolve_groups(&inputs.groups, SETTLING_TABLE, file)?;
     let per_d = resolution(inputs.cells_per_diameter, SETTLING_TABLE, file)?;
+    let duration = positive_or(
+        SETTLING_TABLE,
+        "duration",
+        inputs.duration,
+        DEFAULT_DURATION,
+        file,
+    )?;
+    let time = time_table(
+        duration * settling.diameter / settling.velocity_scale,
+        relaxation_time(
+            settling.diameter,
+            settling.particle_density,
+            settling.fluid_density,
+            settling.reference_viscosity,
+        ),
+        inputs.steps_per_relaxation,
+        SETTLING_TABLE,
+        file,
+    )?;
     if inputs.unbounded {
-        return unbounded(&inputs, settling, per_d, file);
+        return unbounded(&inputs, settling, per_d, time, file);
     }
     let width = positive_or(SETTLING_TABLE, "width", inputs.width, DEFAULT_WIDTH, file)?;
     let default_height = if is_box {
@@ -270,13 +289,6 @@ pub(super) fn generate(inputs: Value, kind: Kind, file: &str) -> Result<toml::Ta
         "height",
         inputs.height,
         default_height,
-        file,
-    )?;
-    let duration = positive_or(
-        SETTLING_TABLE,
-        "duration",
-        inputs.duration,
-        DEFAULT_DURATION,
         file,
     )?;
     let cells_per_diameter = key("cells_per_diameter");
@@ -315,8 +327,8 @@ pub(super) fn generate(inputs: Value, kind: Kind, file: &str) -> Result<toml::Ta
         particle_density: rho_p,
         gravity: g,
         velocity_scale: u_g,
-        reference_viscosity,
         fluid: mut fluid_table,
+        ..
     } = settling;
     let size = [width * d, width * d, height * d];
     let gravity = [0.0, 0.0, -g];
@@ -337,16 +349,7 @@ pub(super) fn generate(inputs: Value, kind: Kind, file: &str) -> Result<toml::Ta
         domain,
         boundary,
         ("fluid", Value::Table(fluid_table)),
-        (
-            "time",
-            time_table(
-                duration * d / u_g,
-                relaxation_time(d, rho_p, rho_f, reference_viscosity),
-                inputs.steps_per_relaxation,
-                SETTLING_TABLE,
-                file,
-            )?,
-        ),
+        ("time", time),
         ("particles", sphere(d, rho_p, centre, "free")),
     ]);
     if is_box {
@@ -358,52 +361,34 @@ pub(super) fn generate(inputs: Value, kind: Kind, file: &str) -> Result<toml::Ta
 }
 
 /// The case keys of a sphere settling through unbounded fluid on a grid that follows it (see
-/// the module doc).
+/// the module doc), with its `[time]` table.
 fn unbounded(
     inputs: &Inputs,
     settling: Settling,
     per_d: f64,
+    time: Value,
     file: &str,
 ) -> Result<toml::Table, CaseError> {
     let key = |name: &str| format!("{SETTLING_TABLE}.{name}");
-    for (name, given) in [
+    let box_keys = [
         ("width", inputs.width.is_some()),
         ("height", inputs.height.is_some()),
-    ] {
-        if given {
-            return Err(invalid(
-                &key(name),
-                "be left out with unbounded = true (far_field and core set the domain)",
-                "a value",
-                file,
-            ));
-        }
-    }
-    let duration = positive_or(
-        SETTLING_TABLE,
-        "duration",
-        inputs.duration,
-        DEFAULT_DURATION,
-        file,
-    )?;
+    ];
     let far = Unbounded::new(
         inputs.far_field,
         inputs.core,
         inputs.max_ratio,
+        box_keys,
         SETTLING_TABLE,
         file,
     )?;
-    let Settling {
-        diameter: d,
-        fluid_density: rho_f,
-        particle_density: rho_p,
-        gravity: g,
-        velocity_scale: u_g,
-        reference_viscosity,
-        fluid: mut fluid_table,
-    } = settling;
+    let (d, rho_p) = (settling.diameter, settling.particle_density);
     // The wake trails above a heavy sphere, below a light one.
-    let wake = if rho_p > rho_f { "z_max" } else { "z_min" };
+    let wake = if rho_p > settling.fluid_density {
+        "z_max"
+    } else {
+        "z_min"
+    };
     let (tables, centre) = far.domain(
         d,
         per_d,
@@ -414,25 +399,15 @@ fn unbounded(
         file,
     )?;
     let [domain, boundary] = tables;
-    fluid_table.insert("gravity".into(), float3([0.0, 0.0, -g]));
+    let mut fluid_table = settling.fluid;
+    fluid_table.insert("gravity".into(), float3([0.0, 0.0, -settling.gravity]));
+    let frame = table([("follow", Value::Integer(0))]);
     Ok(table([
         domain,
         boundary,
         ("fluid", Value::Table(fluid_table)),
-        (
-            "time",
-            time_table(
-                duration * d / u_g,
-                relaxation_time(d, rho_p, rho_f, reference_viscosity),
-                inputs.steps_per_relaxation,
-                SETTLING_TABLE,
-                file,
-            )?,
-        ),
+        ("time", time),
         ("particles", sphere(d, rho_p, centre, "free")),
-        (
-            "frame",
-            Value::Table(table([("follow", Value::Integer(0))])),
-        ),
+        ("frame", Value::Table(frame)),
     ]))
 }

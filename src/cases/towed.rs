@@ -183,23 +183,15 @@ fn unbounded(
     file: &str,
 ) -> Result<toml::Table, CaseError> {
     let key = |name: &str| format!("{TOWED_TABLE}.{name}");
-    for (name, given) in [
+    let box_keys = [
         ("length", inputs.length.is_some()),
         ("width", inputs.width.is_some()),
-    ] {
-        if given {
-            return Err(invalid(
-                &key(name),
-                "be left out with unbounded = true (far_field and core set the domain)",
-                "a value",
-                file,
-            ));
-        }
-    }
+    ];
     let far = Unbounded::new(
         inputs.far_field,
         inputs.core,
         inputs.max_ratio,
+        box_keys,
         TOWED_TABLE,
         file,
     )?;

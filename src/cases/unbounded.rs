@@ -32,15 +32,26 @@ pub(super) struct Unbounded {
 }
 
 impl Unbounded {
-    /// Checks the inputs of `table_name` (`None`: the defaults).
+    /// Checks the inputs of `table_name` (`None`: the defaults), and that it gives none of a
+    /// periodic box's keys (`box_keys`: each name and whether it is given), which the far field
+    /// and the core replace.
     pub(super) fn new(
         far_field: Option<f64>,
         core: Option<f64>,
         max_ratio: Option<f64>,
+        box_keys: [(&str, bool); 2],
         table_name: &str,
         file: &str,
     ) -> Result<Self, CaseError> {
         let key = |name: &str| format!("{table_name}.{name}");
+        if let Some((name, _)) = box_keys.iter().find(|(_, given)| *given) {
+            return Err(invalid(
+                &key(name),
+                "be left out with unbounded = true (far_field and core set the domain)",
+                "a value",
+                file,
+            ));
+        }
         let far_field = positive(
             &key("far_field"),
             far_field.unwrap_or(DEFAULT_FAR_FIELD),

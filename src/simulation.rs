@@ -231,6 +231,9 @@ impl Simulation {
 
     /// Puts the simulation back to `saved`, a state of its own case.
     fn restore(&mut self, saved: SimulationState) -> Result<(), String> {
+        if saved.frame.is_some() != self.frame.is_some() {
+            return Err("the checkpoint and the case differ in following a sphere".into());
+        }
         match (self.ibm.as_mut(), saved.forcing) {
             (Some(ibm), Some(forcing)) => ibm.restore(forcing)?,
             (None, None) => {}
@@ -246,9 +249,6 @@ impl Simulation {
         self.particles = saved.particles;
         self.loads = saved.loads;
         self.driving_acceleration = saved.driving_acceleration;
-        if saved.frame.is_some() != self.frame.is_some() {
-            return Err("the checkpoint and the case differ in following a sphere".into());
-        }
         self.frame = saved.frame;
         if let Some(frame) = &self.frame {
             self.solver.grid.velocity = frame.velocity.into();

@@ -132,6 +132,9 @@ fn a_dimensionless_case_is_written_back_in_full_and_reads_back_the_same() {
 fn kinds_refuse_what_they_cannot_run() {
     let dir = tempfile::tempdir().unwrap();
     let base = column(10.0, 0.0);
+    let resolved_falling = Input::from_toml(&falling(10.0, 2.0, 4.0), "falling")
+        .unwrap()
+        .to_toml();
     for (what, text, expected) in [
         (
             "a dimensionless table without its kind",
@@ -231,26 +234,17 @@ fn kinds_refuse_what_they_cannot_run() {
         ),
         (
             "a grid that follows a second sphere",
-            Input::from_toml(&falling(10.0, 2.0, 4.0), "falling")
-                .unwrap()
-                .to_toml()
-                .replace("follow = 0", "follow = 1"),
+            resolved_falling.replace("follow = 0", "follow = 1"),
             "frame.follow must be 0, the index of the case's only sphere",
         ),
         (
             "a grid that follows a held sphere",
-            Input::from_toml(&falling(10.0, 2.0, 4.0), "falling")
-                .unwrap()
-                .to_toml()
-                .replace("motion = \"free\"", "motion = \"fixed\""),
+            resolved_falling.replace("motion = \"free\"", "motion = \"fixed\""),
             "particles[0].motion must be \"free\" for the sphere the grid follows",
         ),
         (
             "a grid that follows a sphere past a wall",
-            Input::from_toml(&falling(10.0, 2.0, 4.0), "falling")
-                .unwrap()
-                .to_toml()
-                .replace("z_max = \"outflow\"", "z_max = \"wall\""),
+            resolved_falling.replace("z_max = \"outflow\"", "z_max = \"wall\""),
             "boundary must be free-stream or outflow on every face with a [frame]",
         ),
         (

@@ -79,6 +79,19 @@ const CASES: &[(&str, (&str, &str), &str)] = &[
         "time.step_limit must be given only without a fixed time.dt",
     ),
     (
+        "an inexact viscous solve on a time-accurate path",
+        ("[output]", "[solver]\nviscous_reduction = 0.01\n\n[output]"),
+        "solver.viscous_reduction must be given only with time.step_limit = \"stability\"",
+    ),
+    (
+        "an inexact viscous solve that reduces nothing",
+        (
+            "cfl = 0.5\n\n[output]",
+            "cfl = 0.5\nstep_limit = \"stability\"\n\n[solver]\nviscous_reduction = 1.0\n\n[output]",
+        ),
+        "solver.viscous_reduction must be in (0, 1), got 1",
+    ),
+    (
         "a velocity on an outflow face",
         (
             "x_max = \"wall\"",

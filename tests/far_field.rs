@@ -26,6 +26,15 @@ fn solver_at_rest(grid: &Grid, viscosity: f64) -> (FluidSolver, FluidState) {
 /// A solver for `rheology` at unit density on `grid`, with tight tolerances, and its fluid at
 /// rest.
 fn solver_for(grid: &Grid, rheology: Rheology) -> (FluidSolver, FluidState) {
+    solver_with(grid, rheology, None)
+}
+
+/// [`solver_for`] with the viscous solve's `reduction` (`SolverSettings::viscous_reduction`).
+fn solver_with(
+    grid: &Grid,
+    rheology: Rheology,
+    reduction: Option<f64>,
+) -> (FluidSolver, FluidState) {
     let props = FluidProperties {
         density: 1.0,
         rheology,
@@ -34,6 +43,7 @@ fn solver_for(grid: &Grid, rheology: Rheology) -> (FluidSolver, FluidState) {
     let settings = SolverSettings {
         divergence_tolerance: 1e-12,
         viscous_tolerance: 1e-12,
+        viscous_reduction: reduction,
         max_cycles: 100,
         max_iterations: 200,
     };
@@ -193,6 +203,19 @@ fn developing_channel(
     scale: f64,
     max_steps: u64,
 ) -> (Grid, FluidState) {
+    let (grid, state, _) = developing_channel_with(rheology, mean, scale, max_steps, None);
+    (grid, state)
+}
+
+/// [`developing_channel`] with the viscous solve's `reduction`; also returns the viscous
+/// solve's iterations summed over the steps.
+fn developing_channel_with(
+    rheology: Rheology,
+    mean: f64,
+    scale: f64,
+    max_steps: u64,
+    reduction: Option<f64>,
+) -> (Grid, FluidState, usize) {
     let h = 2.0 / CHANNEL_CELLS as f64;
     let wall = Boundary::Wall { velocity: [0.0; 3] };
     let inflow = Boundary::FreeStream {
@@ -210,7 +233,8 @@ fn developing_channel(
             [Boundary::Periodic; 2],
         ],
     );
-    let (mut solver, mut state) = solver_for(&grid, rheology);
+    let (mut solver, mut state) = solver_with(&grid, rheology, reduction);
+    let mut iterations = 0;
     while state.max_change() > 1e-9 * scale || state.step < 10 {
         let stats = solver.step(&mut state, 0.05);
         assert!(stats.viscous.converged, "step {}: {stats:?}", state.step);
@@ -219,8 +243,9 @@ fn developing_channel(
             "not steady after {max_steps} steps: max change {:.3e} per step",
             state.max_change()
         );
+        iterations += stats.viscous.cycles;
     }
-    (grid, state)
+    (grid, state, iterations)
 }
 
 /// The largest |u − exact(y − 1)| / `scale` over the centres of column `i`.
@@ -325,4 +350,42 @@ fn a_herschel_bulkley_channel_develops_to_the_exact_profile_and_leaves_through_t
         gradients.iter().all(|&g| (g - 1.0).abs() < 0.01),
         "{gradients:?}"
     );
+}
+
+/// The inexact viscous solve of a path to a steady state (`SolverSettings::viscous_reduction`)
+/// must reach the exact solves' steady state: each step's solve starts from the extrapolated
+/// guess, whose residual vanishes at the steady state, so the two paths share their fixed point.
+/// The Herschel–Bulkley channel above, once with every step solved to 1e-12 and once with each
+/// solve stopped at 1e-2 of its initial residual, both to 1e-9 u_plug a step: the two steady
+/// fields must agree to what that stopping rule leaves of each (a change of 1e-9 a step at a
+/// contraction of at most 0.99 a step leaves 1e-7; 1e-6 u_plug bounds it). Measured: 9.0e-9;
+/// 137 and 189 steps, 1 434 and 395 BiCGStab iterations in all (at this Δt the inexact steps
+/// contract the error less per step, and cost a quarter of the iterations).
+#[test]
+fn an_inexact_viscous_solve_reaches_the_steady_state_of_the_exact_one() {
+    let law = herschel_bulkley();
+    let exact = HbPoiseuille {
+        yield_stress: law.yield_stress,
+        consistency: law.consistency,
+        flow_index: law.flow_index,
+    };
+    let rheology = Rheology::HerschelBulkley(law);
+    let u_plug = exact.velocity(0.0);
+    let mean = exact.flow_rate() / 2.0;
+    let (_, solved, solved_iterations) =
+        developing_channel_with(rheology, mean, u_plug, 1500, None);
+    let (_, inexact, inexact_iterations) =
+        developing_channel_with(rheology, mean, u_plug, 1500, Some(1e-2));
+    let difference = solved
+        .velocity
+        .iter()
+        .zip(&inexact.velocity)
+        .flat_map(|(a, b)| a.data.iter().zip(&b.data))
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()))
+        / u_plug;
+    println!(
+        "max |u_exact − u_inexact| / u_plug = {difference:.3e}; steps {} and {}, BiCGStab iterations {solved_iterations} and {inexact_iterations}",
+        solved.step, inexact.step
+    );
+    assert!(difference < 1e-6, "{difference:.3e}");
 }

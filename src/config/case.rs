@@ -227,6 +227,7 @@ impl Case {
             solver: Some(RawSolver {
                 divergence_tolerance: Some(self.solver.divergence_tolerance),
                 viscous_tolerance: Some(self.solver.viscous_tolerance),
+                viscous_reduction: self.solver.viscous_reduction,
                 max_cycles: Some(self.solver.max_cycles as i64),
                 max_iterations: Some(self.solver.max_iterations as i64),
             }),

@@ -133,6 +133,7 @@ pub struct RawTime {
 pub struct RawSolver {
     pub divergence_tolerance: Option<f64>,
     pub viscous_tolerance: Option<f64>,
+    pub viscous_reduction: Option<f64>,
     pub max_cycles: Option<i64>,
     pub max_iterations: Option<i64>,
 }

@@ -18,6 +18,10 @@ pub const STEP_LIMIT_STABILITY: &str = "stability";
 pub const DEFAULT_DIVERGENCE_TOLERANCE: f64 = 1e-9;
 /// Default relative residual of the viscous solve.
 pub const DEFAULT_VISCOUS_TOLERANCE: f64 = 1e-8;
+/// Default fraction of its initial residual at which a step's viscous solve stops on a path to
+/// a steady state (`time.step_limit = "stability"`; measured in docs/PERFORMANCE.md: at 1e-2 the
+/// approach is the exact solves' to 1e-4 of the drag, at 1e-1 it lags behind).
+pub const DEFAULT_VISCOUS_REDUCTION: f64 = 1e-2;
 /// Default most conjugate-gradient iterations of a coupled viscous solve.
 pub const DEFAULT_MAX_ITERATIONS: usize = 200;
 
@@ -202,6 +206,7 @@ pub fn validate(raw: &RawCase, file: &str) -> Result<Case, CaseError> {
                 .viscous_tolerance
                 .unwrap_or(DEFAULT_VISCOUS_TOLERANCE),
         )?,
+        viscous_reduction: viscous_reduction(&ck, solver_raw.viscous_reduction, &time.step)?,
         max_cycles: ck.count("solver.max_cycles", solver_raw.max_cycles.unwrap_or(50), 1)? as usize,
         max_iterations: ck.count(
             "solver.max_iterations",
@@ -456,6 +461,29 @@ fn boundary(
         ));
     }
     Ok(Boundary::Wall { velocity })
+}
+
+/// `solver.viscous_reduction`: an inexact viscous solve belongs to a path to a steady state
+/// alone, where only the fixed point counts; a time-accurate step is solved to
+/// `solver.viscous_tolerance`.
+fn viscous_reduction(
+    ck: &Checker,
+    given: Option<f64>,
+    step: &StepControl,
+) -> Result<Option<f64>, CaseError> {
+    let stability = matches!(step, StepControl::Stability { .. });
+    match given {
+        Some(value) if !stability => Err(ck.invalid(
+            "solver.viscous_reduction",
+            &format!(
+                "be given only with time.step_limit = \"{STEP_LIMIT_STABILITY}\" (a path to a \
+                 steady state; a time-accurate step is solved to solver.viscous_tolerance)"
+            ),
+            value,
+        )),
+        Some(value) => Ok(Some(ck.below_one("solver.viscous_reduction", value)?)),
+        None => Ok(stability.then_some(DEFAULT_VISCOUS_REDUCTION)),
+    }
 }
 
 pub(super) fn time_control(ck: &Checker, raw: Option<&RawTime>) -> Result<TimeControl, CaseError> {

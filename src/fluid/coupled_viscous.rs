@@ -65,7 +65,7 @@
 //! iterations in a step of `bingham_contrast_1e6` (76 with the diagonal block).
 
 use super::strain_rate::{centre_box, edge_box, StaggeredScalar, StrainRate};
-use super::ViscousResponse;
+use super::{SolverSettings, ViscousResponse};
 use crate::grid::{
     extrapolate_outflow, fill_velocity_ghosts, fill_velocity_ghosts_with, wrap_periodic, Boundary,
     Centring, ControlVolumes, Field, Grid, Layout, WallGhost,
@@ -100,6 +100,9 @@ pub struct CoupledViscous {
     krylov: Krylov,
     /// Relative tolerance: $\max|r/A_{pp}| \le \epsilon \max(|u_0|, |b/A_{pp}|)$.
     pub tolerance: f64,
+    /// The inexact solve of a path to a steady state: the solve also stops once
+    /// $\max|r/A_{pp}|$ has fallen to this fraction of its initial value (`SolverSettings`).
+    pub reduction: Option<f64>,
     pub max_iterations: usize,
     /// What the first step lags the viscosity from instead of the initial velocity (the
     /// midpoint of a previous try of it, `Simulation::step`).
@@ -137,13 +140,7 @@ impl Krylov {
 }
 
 impl CoupledViscous {
-    pub fn new(
-        grid: &Grid,
-        rheology: Rheology,
-        density: f64,
-        tolerance: f64,
-        max_iterations: usize,
-    ) -> Self {
+    pub fn new(grid: &Grid, rheology: Rheology, density: f64, settings: &SolverSettings) -> Self {
         let mut homogeneous = grid.clone();
         for side in homogeneous.boundaries.iter_mut().flatten() {
             if let Boundary::Wall { velocity } | Boundary::FreeStream { velocity } = side {
@@ -190,8 +187,9 @@ impl CoupledViscous {
             multigrid,
             residual: zero(),
             krylov: Krylov::for_grid(grid),
-            tolerance,
-            max_iterations,
+            tolerance: settings.viscous_tolerance,
+            reduction: settings.viscous_reduction,
+            max_iterations: settings.max_iterations,
             first_lag: None,
         }
     }
@@ -323,7 +321,16 @@ impl CoupledViscous {
             .zip(rhs)
             .map(|(p, b)| p.max_scaled(b))
             .fold(max_abs(&self.layouts, velocity), f64::max);
-        let tolerance = (self.tolerance * scale).max(f64::MIN_POSITIVE);
+        let mut tolerance = (self.tolerance * scale).max(f64::MIN_POSITIVE);
+        if let Some(reduction) = self.reduction {
+            let initial = self
+                .preconditioners
+                .iter()
+                .zip(&self.residual)
+                .map(|(p, r)| p.max_scaled(r))
+                .fold(0.0, f64::max);
+            tolerance = tolerance.max(reduction * initial);
+        }
         let mut system = CoupledSystem {
             grid: &self.homogeneous,
             layouts: &self.layouts,

@@ -46,6 +46,13 @@ pub struct SolverSettings {
     pub divergence_tolerance: f64,
     /// Relative max-norm residual of the viscous solve.
     pub viscous_tolerance: f64,
+    /// An inexact viscous solve, for a path to a steady state only: each step's solve also
+    /// stops once its residual has fallen to this fraction of its initial one. The initial
+    /// residual is that of the extrapolated guess, which vanishes at a steady state, so the
+    /// steady state is the exact solve's; on the way the solve's error is this fraction of the
+    /// step's change (`None`: every step solved to `viscous_tolerance`, as a time-accurate
+    /// run needs).
+    pub viscous_reduction: Option<f64>,
     /// Most V-cycles per multigrid solve; a solve that needs more is reported as not converged.
     pub max_cycles: usize,
     /// Most conjugate-gradient iterations of the coupled viscous solve.
@@ -200,15 +207,13 @@ impl FluidSolver {
             Some(mu) => ViscousSolve::Newtonian(Box::new(Viscous::new(
                 &grid,
                 mu / properties.density,
-                settings.viscous_tolerance,
-                settings.max_cycles,
+                &settings,
             ))),
             None => ViscousSolve::Coupled(Box::new(CoupledViscous::new(
                 &grid,
                 properties.rheology,
                 properties.density,
-                settings.viscous_tolerance,
-                settings.max_iterations,
+                &settings,
             ))),
         };
         let projection = Projection::new(&grid, settings.divergence_tolerance, settings.max_cycles);

@@ -10,7 +10,7 @@
 //! between the last unknown and the face, whose value is set equal to it after the solve
 //! (`grid::extrapolate_outflow`). The time step never depends on $\nu$.
 
-use super::ViscousResponse;
+use super::{SolverSettings, ViscousResponse};
 use crate::grid::{Boundary, Centring, Field, Grid};
 use crate::solvers::{
     dirichlet_wall_source, symmetric_cycles_from_zero, symmetric_cycles_from_zero_near, AxisBc,
@@ -24,11 +24,14 @@ pub struct Viscous {
     multigrid: [Multigrid; 3],
     /// Relative tolerance: $\max|r| \le \epsilon \max|b|$.
     pub tolerance: f64,
+    /// The inexact solve of a path to a steady state: each component's solve also stops once
+    /// its residual has fallen to this fraction of its initial one (`SolverSettings`).
+    pub reduction: Option<f64>,
 }
 
 impl Viscous {
     /// Operators for kinematic viscosity `nu` [m²/s].
-    pub fn new(grid: &Grid, nu: f64, tolerance: f64, max_cycles: usize) -> Self {
+    pub fn new(grid: &Grid, nu: f64, settings: &SolverSettings) -> Self {
         let operators: [StencilOperator; 3] = std::array::from_fn(|c| {
             let layout = grid.face_layout(c);
             let bc = std::array::from_fn(|a| {
@@ -50,7 +53,7 @@ impl Viscous {
             Multigrid::new(
                 &operators[c],
                 MultigridSettings {
-                    max_cycles,
+                    max_cycles: settings.max_cycles,
                     ..MultigridSettings::default()
                 },
             )
@@ -58,7 +61,8 @@ impl Viscous {
         Viscous {
             operators,
             multigrid,
-            tolerance,
+            tolerance: settings.viscous_tolerance,
+            reduction: settings.viscous_reduction,
         }
     }
 
@@ -82,7 +86,14 @@ impl Viscous {
             add_wall_sources(grid, c, operator.kappa, &mut rhs[c]);
             let scale = rhs[c].data.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             let tolerance = (self.tolerance * scale).max(f64::MIN_POSITIVE);
-            self.multigrid[c].solve(operator, &mut velocity[c], &mut rhs[c], tolerance)
+            let reduction = self.reduction.unwrap_or(0.0);
+            self.multigrid[c].solve_within(
+                operator,
+                &mut velocity[c],
+                &mut rhs[c],
+                tolerance,
+                reduction,
+            )
         })
     }
 }

@@ -218,10 +218,24 @@ impl Multigrid {
         b: &mut Field,
         tolerance: f64,
     ) -> SolveStats {
+        self.solve_within(operator, x, b, tolerance, 0.0)
+    }
+
+    /// [`Multigrid::solve`], stopping also once $\max|b - Ax|$ has fallen to `reduction` times
+    /// its initial value (an inexact solve; 0 for none).
+    pub fn solve_within<O: MultigridOperator>(
+        &mut self,
+        operator: &O,
+        x: &mut Field,
+        b: &mut Field,
+        tolerance: f64,
+        reduction: f64,
+    ) -> SolveStats {
         if operator.is_singular() {
             operator.remove_mean(0, b);
         }
         let initial = operator.residual(0, x, b, &mut self.residuals[0]);
+        let tolerance = tolerance.max(reduction * initial);
         let mut stats = SolveStats {
             cycles: 0,
             initial_residual: initial,

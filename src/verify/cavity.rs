@@ -80,6 +80,7 @@ pub fn cavity_deviation(
     let tolerances = SolverSettings {
         divergence_tolerance: 1e-10,
         viscous_tolerance: 1e-10,
+        viscous_reduction: None,
         max_cycles: 50,
         max_iterations: 200,
     };

@@ -80,6 +80,7 @@ fn steady_error(channel: &Channel, grid: Grid) -> (f64, u64) {
     let settings = SolverSettings {
         divergence_tolerance: 1e-13,
         viscous_tolerance: 1e-13,
+        viscous_reduction: None,
         max_cycles: 50,
         max_iterations: 200,
     };

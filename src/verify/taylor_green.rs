@@ -94,6 +94,7 @@ fn run(grid: Grid, steps: usize, rheology: Rheology) -> [Field; 3] {
     let tolerances = SolverSettings {
         divergence_tolerance: 1e-13,
         viscous_tolerance: 1e-12,
+        viscous_reduction: None,
         max_cycles: 50,
         max_iterations: 200,
     };

@@ -89,6 +89,7 @@ pub fn steady_channel_on(
     let settings = SolverSettings {
         divergence_tolerance: 1e-13,
         viscous_tolerance: 1e-10,
+        viscous_reduction: None,
         max_cycles: 50,
         max_iterations: 200,
     };

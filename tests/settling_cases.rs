@@ -8,7 +8,8 @@
 mod common;
 
 use common::{rejected_with, settle};
-use settle::config::Input;
+use settle::config::{Input, DEFAULT_VISCOUS_REDUCTION};
+use settle::fluid::StepLimit;
 use std::path::Path;
 
 /// A Newtonian column 4 d wide and 8 d tall at 8 cells per diameter.
@@ -93,6 +94,25 @@ fn a_dimensionless_case_is_written_back_in_full_and_reads_back_the_same() {
         assert!((case.particles[0].position[a] / d - 25.0).abs() < 1e-12);
     }
     assert_eq!(case.grid.free_stream(), Some([0.1, 0.0, 0.0]));
+    // Its steps: CFL steps for a Newtonian fluid, the stability limit with inexact viscous
+    // solves for a yield-stress one, CFL steps again where the case asks for them.
+    let steps = |text: &str| {
+        let Input::Coupled(case) = Input::from_toml(text, "unbounded").unwrap() else {
+            panic!("a coupled case");
+        };
+        (case.step_limit(), case.solver.viscous_reduction)
+    };
+    let bingham = unbounded(1.0, 25.0).replace("[output]", "bingham = 10.0\n[output]");
+    assert_eq!(steps(&unbounded(1.0, 25.0)), (StepLimit::Advective, None));
+    assert_eq!(
+        steps(&bingham),
+        (
+            StepLimit::LeastLaggedViscosity,
+            Some(DEFAULT_VISCOUS_REDUCTION)
+        )
+    );
+    let bingham_cfl = bingham.replace("[output]", "step_limit = \"cfl\"\n[output]");
+    assert_eq!(steps(&bingham_cfl), (StepLimit::Advective, None));
     // The falling sphere: the same grid, the fluid at rest on every face but the wake's, the
     // top for a heavy sphere and the bottom for a light one, and the grid following the sphere.
     for (ratio, wake) in [(2.0, [2, 1]), (0.5, [2, 0])] {
@@ -185,6 +205,11 @@ fn kinds_refuse_what_they_cannot_run() {
             "an unbounded sphere given a box length",
             unbounded(1.0, 25.0).replace("[output]", "length = 8\n[output]"),
             "towed.length must be left out with unbounded = true",
+        ),
+        (
+            "an unknown step limit",
+            unbounded(1.0, 25.0).replace("[output]", "step_limit = \"fast\"\n[output]"),
+            "towed.step_limit must be \"cfl\" or \"stability\", got \"fast\"",
         ),
         (
             "a far field given to a periodic box",

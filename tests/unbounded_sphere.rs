@@ -95,8 +95,11 @@ fn the_stability_step_limit_holds_a_sphere_in_a_creeping_stream_at_cfl_numbers_n
 #[test]
 fn a_yield_stress_sphere_started_in_an_unbounded_stream_stays_bounded() {
     let dir = tempfile::tempdir().unwrap();
-    let text =
-        unbounded(0.1, 0.5).replacen("unbounded = true", "unbounded = true\nbingham = 10.0", 1);
+    let text = unbounded(0.1, 0.5).replacen(
+        "unbounded = true",
+        "unbounded = true\nbingham = 10.0\nstep_limit = \"cfl\"",
+        1,
+    );
     run_case(dir.path(), "bingham", &text);
     let (header, rows) = read_csv(&dir.path().join("bingham/timeseries.csv"));
     let (energy, dt, converged) = (

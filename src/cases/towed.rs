@@ -21,11 +21,21 @@
 //! stretched (ratio ≤ `max_ratio`, default 1.1) to free-stream faces upstream and along the sides
 //! and an outflow face downstream, all `far_field` diameters (default 25) from the sphere; the
 //! fluid starts as the free stream, nothing drives it but the faces, and the drag is the
-//! hydrodynamic force, $F = \mathbf F_h\cdot\hat{\mathbf x}$. It runs in CFL steps, as the box
-//! does: the stability step limit (`time.step_limit`) is many CFL steps long where inertia is
-//! weak, but a held sphere's drag then creeps to its steady value over hundreds of steps
-//! (docs/VALIDATION.md), so it is not the kind's. Any fluid of the kind: a yield-stress one's
-//! plug crosses the far-field faces as the free stream.
+//! hydrodynamic force, $F = \mathbf F_h\cdot\hat{\mathbf x}$. Any fluid of the kind: a
+//! yield-stress one's plug crosses the far-field faces as the free stream.
+//!
+//! `step_limit` is the run's `time.step_limit`. A generalised Newtonian fluid in the unbounded
+//! stream takes `"stability"` by default: the longer of the CFL step and the scheme's stability
+//! step at the least lagged viscosity, with inexact viscous solves (`solver.viscous_reduction`),
+//! a path to the steady drag only. There the approach is the step's own fixed-point iteration
+//! (carried pressure, marker forces, lagged viscosity), about 0.8 a step whatever Δt once Δt is
+//! many viscous times long, so the CFL path's thousands of steps buy nothing: the issue's
+//! Herschel–Bulkley case (n 0.6, Bi 10, Re 0.1, d/h 16, 25 d) is steady after 41 steps, and on
+//! its d/h 8, 4 d version a Δt held at a tenth of the limit gives the same drag, step for step,
+//! to 2e-5 (docs/PERFORMANCE.md). Every other case takes `"cfl"`: a Newtonian sphere's drag at
+//! the stability limit creeps to its steady value with a time constant of about 50 steps, so
+//! the kind's terminal test (1e-3) would stop it 0.3 % low (docs/VALIDATION.md, "The stability
+//! step limit"), and the periodic box is bounded by its mean-flow force anyway.
 
 use super::regularisation::{Fluid, RegularisationInputs};
 use super::unbounded::Unbounded;
@@ -34,7 +44,7 @@ use super::{
     resolution, sphere, table,
 };
 use super::{DEFAULT_DIAMETER, DEFAULT_FLUID_DENSITY};
-use crate::config::CaseError;
+use crate::config::{CaseError, STEP_LIMIT_CFL, STEP_LIMIT_STABILITY};
 use serde::Deserialize;
 use toml::Value;
 
@@ -61,6 +71,7 @@ struct Inputs {
     far_field: Option<f64>,
     core: Option<f64>,
     max_ratio: Option<f64>,
+    step_limit: Option<String>,
     #[serde(flatten)]
     regularisation: RegularisationInputs,
 }
@@ -116,6 +127,14 @@ pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseErr
     )?;
     let u = positive_or(TOWED_TABLE, "speed", inputs.speed, 0.1, file)?;
 
+    let generalised = bi > 0.0 || n != 1.0;
+    let step_limit = step_limit(
+        inputs.step_limit.as_deref(),
+        inputs.unbounded,
+        generalised,
+        file,
+    )?;
+
     let consistency = rho_f * u.powf(2.0 - n) * d.powf(n) / reynolds;
     let fluid = Fluid {
         density: rho_f,
@@ -126,8 +145,12 @@ pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseErr
     };
     let fluid_table = fluid.table(&inputs.regularisation, TOWED_TABLE, file)?;
     let fluid = ("fluid", Value::Table(fluid_table));
+    let time = Value::Table(table([
+        ("end_time", Value::Float(duration * d / u)),
+        ("step_limit", Value::String(step_limit.into())),
+    ]));
     if inputs.unbounded {
-        return unbounded(&inputs, per_d, duration, [d, rho_f, u], fluid, file);
+        return unbounded(&inputs, per_d, [d, rho_f, u], fluid, time, file);
     }
     let given = [
         ("far_field", inputs.far_field.is_some()),
@@ -162,10 +185,7 @@ pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseErr
         boundary,
         fluid,
         ("flow", Value::Table(flow)),
-        (
-            "time",
-            Value::Table(table([("end_time", Value::Float(duration * d / u))])),
-        ),
+        ("time", time),
         (
             "particles",
             sphere(d, rho_f, size.map(|s| 0.5 * s), "fixed"),
@@ -177,9 +197,9 @@ pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseErr
 fn unbounded(
     inputs: &Inputs,
     per_d: f64,
-    duration: f64,
     [d, rho_f, u]: [f64; 3],
     fluid: (&'static str, Value),
+    time: Value,
     file: &str,
 ) -> Result<toml::Table, CaseError> {
     let key = |name: &str| format!("{TOWED_TABLE}.{name}");
@@ -205,12 +225,33 @@ fn unbounded(
         file,
     )?;
     let [domain, boundary] = tables;
-    let time = table([("end_time", Value::Float(duration * d / u))]);
     Ok(table([
         domain,
         boundary,
         fluid,
-        ("time", Value::Table(time)),
+        ("time", time),
         ("particles", sphere(d, rho_f, centre, "fixed")),
     ]))
+}
+
+/// `towed.step_limit`, resolved: as given, else the stability limit for a generalised Newtonian
+/// fluid in the unbounded stream (see the module doc) and the CFL step otherwise.
+fn step_limit(
+    given: Option<&str>,
+    unbounded: bool,
+    generalised: bool,
+    file: &str,
+) -> Result<&'static str, CaseError> {
+    match given {
+        None if unbounded && generalised => Ok(STEP_LIMIT_STABILITY),
+        None => Ok(STEP_LIMIT_CFL),
+        Some(STEP_LIMIT_CFL) => Ok(STEP_LIMIT_CFL),
+        Some(STEP_LIMIT_STABILITY) => Ok(STEP_LIMIT_STABILITY),
+        Some(other) => Err(invalid(
+            &format!("{TOWED_TABLE}.step_limit"),
+            &format!("be \"{STEP_LIMIT_CFL}\" or \"{STEP_LIMIT_STABILITY}\""),
+            format!("\"{other}\""),
+            file,
+        )),
+    }
 }

@@ -32,7 +32,7 @@ pub use error::CaseError;
 pub use particles::MIN_CELLS_PER_DIAMETER;
 pub(crate) use raw::map_serde_error;
 pub use stretching::{DEFAULT_MAX_RATIO, MAX_RATIO_LIMIT};
-pub use validate::{DEFAULT_CFL, STEP_LIMIT_CFL, STEP_LIMIT_STABILITY};
+pub use validate::{DEFAULT_CFL, DEFAULT_VISCOUS_REDUCTION, STEP_LIMIT_CFL, STEP_LIMIT_STABILITY};
 
 use std::path::Path;
 

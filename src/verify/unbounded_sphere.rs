@@ -1,7 +1,7 @@
 //! A sphere held in an unbounded stream: the `towed` kind with `unbounded = true`
 //! (`cases::unbounded`), run as `settle run` runs it to the kind's steady drag, here to a
-//! relative spread of $10^{-4}$ over the window, in CFL steps (the kind's) or at the stability
-//! step limit (`fluid::time_step`; at most [`STABILITY_STEPS`] steps). Two figures
+//! relative spread of $10^{-4}$ over the window, in CFL steps or at the stability step limit
+//! (`fluid::time_step`; at most [`STABILITY_STEPS`] steps). Two figures
 //! (`../shared/reference/VALIDATION.md` §3):
 //!
 //! $$X = \frac{F}{3\pi\mu d U} \to 1 + \tfrac{3}{16}\mathrm{Re}\ \ (\text{Oseen, } \mathrm{Re} \ll 1),
@@ -13,7 +13,7 @@
 
 use super::{clift_grace_weber, Outcome};
 use crate::cases::Kind;
-use crate::config::{Case, Input, StepControl, StopControl};
+use crate::config::{Case, Input, StopControl, STEP_LIMIT_CFL, STEP_LIMIT_STABILITY};
 use crate::observe::flow_law;
 use crate::run::{Monitor, TerminalStatus};
 use crate::simulation::Simulation;
@@ -36,7 +36,7 @@ pub struct UnboundedSphere {
     pub far_field: f64,
     /// Edge of the uniform core [d].
     pub core: f64,
-    /// The stability step limit, or the CFL step (the kind's).
+    /// `towed.step_limit`: the stability step limit, or the CFL step.
     pub stability: bool,
     /// The relative spread of the drag over the window that counts as steady.
     pub tolerance: f64,
@@ -77,12 +77,17 @@ impl UnboundedSphere {
     /// The case file text (the kind's reference scales: d = 10 mm, ρ = 1000 kg/m³, U = 0.1 m/s).
     pub fn case_toml(&self) -> String {
         format!(
-            "kind = \"towed\"\n[towed]\nreynolds = {}\nbingham = {}\nunbounded = true\ncells_per_diameter = {}\nfar_field = {}\ncore = {}\n[terminal]\ntolerance = {:e}\n",
+            "kind = \"towed\"\n[towed]\nreynolds = {}\nbingham = {}\nunbounded = true\ncells_per_diameter = {}\nfar_field = {}\ncore = {}\nstep_limit = \"{}\"\n[terminal]\ntolerance = {:e}\n",
             self.reynolds,
             self.bingham,
             self.cells_per_diameter,
             self.far_field,
             self.core,
+            if self.stability {
+                STEP_LIMIT_STABILITY
+            } else {
+                STEP_LIMIT_CFL
+            },
             self.tolerance
         )
     }
@@ -95,10 +100,6 @@ impl UnboundedSphere {
             panic!("a towed case is coupled");
         };
         if self.stability {
-            let Some((cfl, dt_max)) = case.time.step.cfl() else {
-                panic!("the kind's step is the flow's");
-            };
-            case.time.step = StepControl::Stability { cfl, dt_max };
             case.time.stop = StopControl::Steps(STABILITY_STEPS);
         }
         *case

@@ -32,10 +32,14 @@
 //! many viscous times long, so the CFL path's thousands of steps buy nothing: the issue's
 //! Herschel–Bulkley case (n 0.6, Bi 10, Re 0.1, d/h 16, 25 d) is steady after 41 steps, and on
 //! its d/h 8, 4 d version a Δt held at a tenth of the limit gives the same drag, step for step,
-//! to 2e-5 (docs/PERFORMANCE.md). Every other case takes `"cfl"`: a Newtonian sphere's drag at
-//! the stability limit creeps to its steady value with a time constant of about 50 steps, so
-//! the kind's terminal test (1e-3) would stop it 0.3 % low (docs/VALIDATION.md, "The stability
-//! step limit"), and the periodic box is bounded by its mean-flow force anyway.
+//! to 2e-5 (docs/PERFORMANCE.md). On that path the drag also has a slow tail (the forcing made
+//! no-slip before the projection, docs/VALIDATION.md, "The stability step limit"): the kind's
+//! terminal test (1e-3 over the window) stops it about 0.25 % below the value it creeps on to,
+//! the one the CFL path approaches too. The CFL path is no alternative for these fluids (at d/h
+//! 8 it is still rising by 1e-5 of the drag a step after 280 steps); for a Newtonian one it is,
+//! so every other case takes `"cfl"` (a Newtonian sphere's tail at the stability limit is the
+//! same, 0.17 % at Re 1 and d/h 16, 0.3 % at Re 0.1 and d/h 8), and the periodic box is bounded
+//! by its mean-flow force anyway.
 
 use super::regularisation::{Fluid, RegularisationInputs};
 use super::unbounded::Unbounded;

@@ -306,6 +306,17 @@ fn a_newtonian_channel_develops_to_poiseuille_flow_and_leaves_through_the_outflo
     );
 }
 
+/// The Herschel–Bulkley fluid above and its plane Poiseuille flow at G = 1 (VALIDATION.md §5.1).
+fn herschel_bulkley_poiseuille() -> (Rheology, HbPoiseuille) {
+    let law = herschel_bulkley();
+    let exact = HbPoiseuille {
+        yield_stress: law.yield_stress,
+        consistency: law.consistency,
+        flow_index: law.flow_index,
+    };
+    (Rheology::HerschelBulkley(law), exact)
+}
+
 /// The same channel with the Herschel–Bulkley fluid above: it must develop to the
 /// Herschel–Bulkley Poiseuille profile of the inflow's flow rate, G = −∂p/∂x = 1 (VALIDATION.md
 /// §5.1), and its plug must reach the outflow face unchanged. The periodic channel gives the
@@ -317,13 +328,7 @@ fn a_newtonian_channel_develops_to_poiseuille_flow_and_leaves_through_the_outflo
 /// cell; the plug's edge within 0.2 cell in all three; G = 0.9938–0.9947 at 5 h–7 h.
 #[test]
 fn a_herschel_bulkley_channel_develops_to_the_exact_profile_and_leaves_through_the_outflow_face() {
-    let law = herschel_bulkley();
-    let exact = HbPoiseuille {
-        yield_stress: law.yield_stress,
-        consistency: law.consistency,
-        flow_index: law.flow_index,
-    };
-    let rheology = Rheology::HerschelBulkley(law);
+    let (rheology, exact) = herschel_bulkley_poiseuille();
     let u_plug = exact.velocity(0.0);
     let (grid, state) = developing_channel(rheology, exact.flow_rate() / 2.0, u_plug, 1500);
     let (nx, cells) = (grid.cells[0], CHANNEL_CELLS);
@@ -363,13 +368,7 @@ fn a_herschel_bulkley_channel_develops_to_the_exact_profile_and_leaves_through_t
 /// contract the error less per step, and cost a quarter of the iterations).
 #[test]
 fn an_inexact_viscous_solve_reaches_the_steady_state_of_the_exact_one() {
-    let law = herschel_bulkley();
-    let exact = HbPoiseuille {
-        yield_stress: law.yield_stress,
-        consistency: law.consistency,
-        flow_index: law.flow_index,
-    };
-    let rheology = Rheology::HerschelBulkley(law);
+    let (rheology, exact) = herschel_bulkley_poiseuille();
     let u_plug = exact.velocity(0.0);
     let mean = exact.flow_rate() / 2.0;
     let (_, solved, solved_iterations) =

@@ -36,7 +36,7 @@
 //! no-slip before the projection, docs/VALIDATION.md, "The stability step limit"): the kind's
 //! terminal test (1e-3 over the window) stops it about 0.25 % below the value it creeps on to,
 //! the one the CFL path approaches too. The CFL path is no alternative for these fluids (at d/h
-//! 8 it is still rising by 1e-5 of the drag a step after 280 steps); for a Newtonian one it is,
+//! 8 it is still rising by 2e-6 of the drag a step after 280 steps); for a Newtonian one it is,
 //! so every other case takes `"cfl"` (a Newtonian sphere's tail at the stability limit is the
 //! same, 0.17 % at Re 1 and d/h 16, 0.3 % at Re 0.1 and d/h 8), and the periodic box is bounded
 //! by its mean-flow force anyway.

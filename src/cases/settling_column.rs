@@ -217,20 +217,12 @@ pub(super) fn generate(inputs: Value, kind: Kind, file: &str) -> Result<toml::Ta
     let key = |name: &str| format!("{SETTLING_TABLE}.{name}");
     let inputs: Inputs = read_inputs(inputs, SETTLING_TABLE, file)?;
     let is_box = kind == Kind::SettlingBox;
-    let unbounded_only = [
-        ("far_field", inputs.far_field.is_some()),
-        ("core", inputs.core.is_some()),
-        ("max_ratio", inputs.max_ratio.is_some()),
-    ];
-    if let Some((name, _)) = unbounded_only.iter().find(|(_, given)| *given) {
-        if !inputs.unbounded {
-            return Err(invalid(
-                &key(name),
-                "be given only with unbounded = true",
-                "a value",
-                file,
-            ));
-        }
+    if !inputs.unbounded {
+        Unbounded::refuse_without_it(
+            [inputs.far_field, inputs.core, inputs.max_ratio],
+            SETTLING_TABLE,
+            file,
+        )?;
     }
     if is_box && inputs.unbounded {
         return Err(invalid(

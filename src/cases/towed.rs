@@ -156,19 +156,11 @@ pub(super) fn generate(inputs: Value, file: &str) -> Result<toml::Table, CaseErr
     if inputs.unbounded {
         return unbounded(&inputs, per_d, [d, rho_f, u], fluid, time, file);
     }
-    let given = [
-        ("far_field", inputs.far_field.is_some()),
-        ("core", inputs.core.is_some()),
-        ("max_ratio", inputs.max_ratio.is_some()),
-    ];
-    if let Some((name, _)) = given.iter().find(|(_, given)| *given) {
-        return Err(invalid(
-            &key(name),
-            "be given only with unbounded = true",
-            "a value",
-            file,
-        ));
-    }
+    Unbounded::refuse_without_it(
+        [inputs.far_field, inputs.core, inputs.max_ratio],
+        TOWED_TABLE,
+        file,
+    )?;
     let length = positive_or(TOWED_TABLE, "length", inputs.length, DEFAULT_LENGTH, file)?;
     let width = positive_or(TOWED_TABLE, "width", inputs.width, DEFAULT_WIDTH, file)?;
     let cells_per_diameter = key("cells_per_diameter");

@@ -32,6 +32,29 @@ pub(super) struct Unbounded {
 }
 
 impl Unbounded {
+    /// Refuses `far_field`, `core` or `max_ratio` (`Some`: given) in a `table_name` that is not
+    /// unbounded.
+    pub(super) fn refuse_without_it(
+        [far_field, core, max_ratio]: [Option<f64>; 3],
+        table_name: &str,
+        file: &str,
+    ) -> Result<(), CaseError> {
+        let given = [
+            ("far_field", far_field),
+            ("core", core),
+            ("max_ratio", max_ratio),
+        ];
+        match given.iter().find(|(_, value)| value.is_some()) {
+            Some((name, _)) => Err(invalid(
+                &format!("{table_name}.{name}"),
+                "be given only with unbounded = true",
+                "a value",
+                file,
+            )),
+            None => Ok(()),
+        }
+    }
+
     /// Checks the inputs of `table_name` (`None`: the defaults), and that it gives none of a
     /// periodic box's keys (`box_keys`: each name and whether it is given), which the far field
     /// and the core replace.

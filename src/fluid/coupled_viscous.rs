@@ -46,20 +46,23 @@
 //! independent of the contrast.
 //!
 //! The immersed forcing takes the solve's response to a marker force from one V-cycle of these
-//! blocks too (`fluid::ViscousResponse`), scaled by [`RESPONSE_SCALE`] $= 2$. At constant
+//! blocks too (`fluid::ViscousResponse`), scaled by [`RESPONSE_SCALE`] $= 3$. At constant
 //! $\nu$ the coupled operator is $\sigma - \nu\nabla^2$ on the divergence-free fields that the
 //! projection leaves, while the block of $u_c$ has the symbol $\sigma + \nu(|\mathbf k|^2 +
 //! k_c^2)$: it answers a force with between ½ and 1 of the velocity. The marker forces, corrected
 //! through that answer and carried from step to step, then converge by factors $1 - \lambda$
 //! with $\lambda \in [1, 2]$ at large $\nu\Delta t/h^2$: down to $-1$, where a towed
 //! Herschel–Bulkley sphere's drag alternated by ±5 % at the stability step limit and settled into
-//! a cycle of ±0.4 % (docs/VALIDATION.md). The scale maps $\lambda$ into $[1/2, 1]$, factors
-//! in $[0, 1/2]$: the corrected forces never overshoot at constant $\nu$, and where one V-cycle
-//! answers with less than its block's inverse would (a viscosity contrast of $10^4$ across the
-//! yield surface at 16 cells per diameter), $\lambda$ may reach about 3 before a factor reaches
-//! $-1/2$. A scale of 3/2 (factors within ±1/3 at constant $\nu$) left a Bingham sphere at 16
-//! cells per diameter alternating by ±0.25 % between steps for 200 steps; at 2 it was steady in
-//! 58. The Laplacian form $\sigma u_c - \sum_a \partial_a(\nu\,\partial_a u_c)$,
+//! a cycle of ±0.4 % (docs/VALIDATION.md). The scale maps $\lambda$ into $[1/3, 2/3]$, factors
+//! in $[1/3, 2/3]$: the corrected forces never overshoot at constant $\nu$, and where one V-cycle
+//! answers with less than its block's inverse would (a viscosity contrast of $10^4$–$10^6$ across
+//! the yield surface), $\lambda$ may reach 6 before a factor reaches $-1$. Each scale was raised
+//! where the one before let a mode through: at 3/2 (factors within ±1/3 at constant $\nu$) a
+//! Bingham sphere at 16 cells per diameter alternated by ±0.25 % between steps for 200 steps (at
+//! 2 it was steady in 58); at 2 a Bingham sphere at Bi 1000 and 32 cells per diameter burst
+//! from step 37 (the largest speed, inside the sphere, from 2.3 to 7 times the stream's) and
+//! diverged at step 60; at 3 it was steady in 67. The Laplacian
+//! form $\sigma u_c - \sum_a \partial_a(\nu\,\partial_a u_c)$,
 //! exact there at constant $\nu$, removed the cycle too but let a velocity grow by 1.6 a step in
 //! the unbounded case at 16 cells per diameter; as the solve's preconditioner it took 196 CG
 //! iterations in a step of `bingham_contrast_1e6` (76 with the diagonal block).
@@ -79,7 +82,7 @@ use crate::solvers::{
 };
 
 /// The factor on the diagonal blocks' V-cycle as the forcing's response (module doc).
-pub const RESPONSE_SCALE: f64 = 2.0;
+pub const RESPONSE_SCALE: f64 = 3.0;
 
 /// Operators, preconditioners and work arrays of the coupled solve.
 #[derive(Debug, Clone)]

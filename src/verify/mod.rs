@@ -379,6 +379,12 @@ pub fn registry() -> Vec<Case> {
             run: bingham_sphere::bingham_unbounded_bound_dh8,
         },
         Case {
+            name: "bingham_plastic_drag_resolution",
+            quick: false,
+            summary: "the Bingham sphere's plastic drag extrapolated from Bi 10, 100, 1000 (Re 0.01, stability step limit) at d/h 8, 16, 32, its observed order, and its limit h → 0 within 5 % of Beris' 13.99",
+            run: bingham_sphere::bingham_plastic_drag_resolution,
+        },
+        Case {
             name: "unbounded_sphere_resolution",
             quick: false,
             summary: "C_d of the unbounded sphere at Re 20 on d/h = 12, 16, 24: observed order (≥ 1)",

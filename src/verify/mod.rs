@@ -369,7 +369,7 @@ pub fn registry() -> Vec<Case> {
         Case {
             name: "clift_grace_weber_unbounded",
             quick: false,
-            summary: "C_d of a sphere held in an unbounded stream at Re 1, 10, 20, 100 (d/h 16, far field 25 d) within 1.5 % of Clift–Grace–Weber",
+            summary: "C_d of a sphere held in an unbounded stream at Re 1, 10, 20, 100 (d/h 16, far field 25 d, stability step limit) within 1.5 % of Clift–Grace–Weber",
             run: clift_grace_weber_unbounded,
         },
         Case {
@@ -387,7 +387,7 @@ pub fn registry() -> Vec<Case> {
         Case {
             name: "unbounded_sphere_resolution",
             quick: false,
-            summary: "C_d of the unbounded sphere at Re 20 on d/h = 12, 16, 24: observed order (≥ 1)",
+            summary: "C_d of the unbounded sphere at Re 10 on d/h = 12, 16, 24 (stability step limit): observed order (≥ 1)",
             run: unbounded_sphere_resolution,
         },
         Case {

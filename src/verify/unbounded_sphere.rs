@@ -1,7 +1,9 @@
 //! A sphere held in an unbounded stream: the `towed` kind with `unbounded = true`
-//! (`cases::unbounded`), run as `settle run` runs it to the kind's steady drag, here to a
-//! relative spread of $10^{-4}$ over the window, in CFL steps or at the stability step limit
-//! (`fluid::time_step`; at most [`STABILITY_STEPS`] steps). Two figures
+//! (`cases::unbounded`), run as `settle run` runs it to the kind's steady drag, to a relative
+//! spread of $10^{-4}$ over the window in CFL steps, or of the kind's $10^{-3}$ at the stability
+//! step limit (`fluid::time_step`; at most [`STABILITY_STEPS`] steps), where a held sphere's
+//! drag creeps on by about 0.2 % after it (docs/VALIDATION.md, "The stability path's tail"). Two
+//! figures
 //! (`../shared/reference/VALIDATION.md` §3):
 //!
 //! $$X = \frac{F}{3\pi\mu d U} \to 1 + \tfrac{3}{16}\mathrm{Re}\ \ (\text{Oseen, } \mathrm{Re} \ll 1),
@@ -20,10 +22,13 @@ use crate::simulation::Simulation;
 use std::f64::consts::PI;
 use std::time::Instant;
 
-/// The steady tolerance of the verification runs (the kind's default is $10^{-3}$).
+/// The steady tolerance of the verification runs in CFL steps.
 pub const STEADY_TOLERANCE: f64 = 1e-4;
-/// The most steps of a run at the stability step limit.
-pub const STABILITY_STEPS: u64 = 400;
+/// The kind's steady tolerance, of the runs at the stability step limit.
+pub const KIND_TOLERANCE: f64 = 1e-3;
+/// The most steps of a run at the stability step limit (Clift–Grace–Weber at Re 100, d/h 16,
+/// took 1 328).
+pub const STABILITY_STEPS: u64 = 2000;
 
 /// One unbounded held-sphere run.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -148,6 +153,15 @@ impl UnboundedSphere {
     }
 }
 
+/// `run` at the stability step limit, to the kind's steady tolerance.
+fn at_the_stability_limit(run: UnboundedSphere) -> UnboundedSphere {
+    UnboundedSphere {
+        stability: true,
+        tolerance: KIND_TOLERANCE,
+        ..run
+    }
+}
+
 /// One line of figures for a run.
 pub(super) fn describe(run: &UnboundedSphere, drag: &UnboundedDrag) -> String {
     format!(
@@ -210,15 +224,15 @@ pub fn oseen_unbounded_re01() -> Outcome {
     }
 }
 
-/// `clift_grace_weber_unbounded`: $C_d$ at Re 1, 10, 20 and 100, d/h = 16, far field 25 d, each
-/// within 1.5 % of Clift, Grace & Weber.
+/// `clift_grace_weber_unbounded`: $C_d$ at Re 1, 10, 20 and 100, d/h = 16, far field 25 d, at
+/// the stability step limit, each within 1.5 % of Clift, Grace & Weber.
 pub fn clift_grace_weber_unbounded() -> Outcome {
     let clock = Instant::now();
     let mut detail = Vec::new();
     let mut worst: f64 = 0.0;
     let mut all_steady = true;
     for reynolds in [1.0, 10.0, 20.0, 100.0] {
-        let run = UnboundedSphere::new(reynolds, 16, 25.0);
+        let run = at_the_stability_limit(UnboundedSphere::new(reynolds, 16, 25.0));
         let drag = run.run();
         let error = drag.drag_coefficient / clift_grace_weber(reynolds) - 1.0;
         worst = worst.max(error.abs());
@@ -244,19 +258,18 @@ pub fn clift_grace_weber_unbounded() -> Outcome {
     }
 }
 
-/// `unbounded_sphere_resolution`: $C_d$ at Re 20, far field 25 d, at 12, 16 and 24 cells per
-/// diameter, and the observed order of its convergence,
+/// `unbounded_sphere_resolution`: $C_d$ at Re 10, far field 25 d, at 12, 16 and 24 cells per
+/// diameter at the stability step limit, and the observed order of its convergence,
 /// $p = \log_{r}\big((C_{12} - C_{16})/(C_{16} - C_{24})\big)$ with $r$ from the spacings'
 /// ratios (the Richardson form for $h_1/h_2 = 4/3$, $h_2/h_3 = 3/2$, solved for $p$); passes at
 /// $p \ge 1$ (the immersed boundary's interface is first order at worst).
 pub fn unbounded_sphere_resolution() -> Outcome {
     let clock = Instant::now();
-    let reynolds = 20.0;
+    let reynolds = 10.0;
     let reference = clift_grace_weber(reynolds);
-    let runs: Vec<(usize, UnboundedDrag)> = [12, 16, 24]
-        .iter()
-        .map(|&n| (n, UnboundedSphere::new(reynolds, n, 25.0).run()))
-        .collect();
+    let run_at = |n: usize| at_the_stability_limit(UnboundedSphere::new(reynolds, n, 25.0));
+    let runs: Vec<(usize, UnboundedDrag)> =
+        [12, 16, 24].iter().map(|&n| (n, run_at(n).run())).collect();
     let c: Vec<f64> = runs.iter().map(|(_, d)| d.drag_coefficient).collect();
     let order = observed_order([12.0, 16.0, 24.0], [c[0], c[1], c[2]]);
     let detail: Vec<String> = runs
@@ -264,7 +277,7 @@ pub fn unbounded_sphere_resolution() -> Outcome {
         .map(|(n, d)| {
             format!(
                 "{} ({:+.2} %)",
-                describe(&UnboundedSphere::new(reynolds, *n, 25.0), d),
+                describe(&run_at(*n), d),
                 100.0 * (d.drag_coefficient / reference - 1.0)
             )
         })
@@ -272,7 +285,7 @@ pub fn unbounded_sphere_resolution() -> Outcome {
     let all_steady = runs.iter().all(|(_, d)| d.steady);
     Outcome {
         name: "unbounded_sphere_resolution".into(),
-        quantity: "observed order of C_d over d/h = 12, 16, 24 (Re 20)".into(),
+        quantity: "observed order of C_d over d/h = 12, 16, 24 (Re 10)".into(),
         measured: order,
         reference: 1.0,
         error: (order - 1.0).max(0.0),

@@ -15,7 +15,9 @@
 //! layer), $C_p = 12a$. The far field is 10 d at Bi = 1 (the envelope reaches 1.4 d from the
 //! centre) and 6 d above it.
 
-use super::unbounded_sphere::{describe, observed_order, UnboundedDrag, UnboundedSphere};
+use super::unbounded_sphere::{
+    at_the_stability_limit, describe, observed_order, UnboundedDrag, UnboundedSphere,
+};
 use super::Outcome;
 use nalgebra::{Matrix3, Vector3};
 use std::time::Instant;
@@ -54,12 +56,10 @@ fn far_field(bingham: f64) -> f64 {
 /// One run at `bingham` and `cells_per_diameter`, to the kind's steady drag at the stability
 /// step limit, and its line of figures.
 fn run_at(bingham: f64, cells_per_diameter: usize) -> (UnboundedDrag, String) {
-    let run = UnboundedSphere {
+    let run = at_the_stability_limit(UnboundedSphere {
         bingham,
-        stability: true,
-        tolerance: 1e-3,
         ..UnboundedSphere::new(CREEPING_REYNOLDS, cells_per_diameter, far_field(bingham))
-    };
+    });
     let drag = run.run();
     let line = format!(
         "{} (12X/Bi = {:.3})",
@@ -133,7 +133,7 @@ pub const RESOLUTIONS: [usize; 3] = [8, 16, 32];
 
 /// The limit $C_\infty$ of $C(n) = C_\infty + A n^{-p}$ through `values` at [`RESOLUTIONS`],
 /// with $p$ the observed order: $C_\infty = C_3 - (C_2 - C_3)/(2^p - 1)$ (the resolutions
-/// double). NaN where the order is (the differences change sign).
+/// double). Both NaN where the differences change sign.
 pub fn richardson_limit(values: [f64; 3]) -> (f64, f64) {
     let order = observed_order(RESOLUTIONS.map(|n| n as f64), values);
     let limit = values[2] - (values[1] - values[2]) / (2f64.powf(order) - 1.0);

@@ -2,9 +2,8 @@
 //! (`cases::unbounded`), run as `settle run` runs it to the kind's steady drag, to a relative
 //! spread of $10^{-4}$ over the window in CFL steps, or of the kind's $10^{-3}$ at the stability
 //! step limit (`fluid::time_step`; at most [`STABILITY_STEPS`] steps), where a held sphere's
-//! drag creeps on by about 0.2 % after it (docs/VALIDATION.md, "The stability path's tail"). Two
-//! figures
-//! (`../shared/reference/VALIDATION.md` §3):
+//! drag creeps on by about 0.2 % after it (docs/VALIDATION.md, "The stability path's tail").
+//! Two figures (`../shared/reference/VALIDATION.md` §3):
 //!
 //! $$X = \frac{F}{3\pi\mu d U} \to 1 + \tfrac{3}{16}\mathrm{Re}\ \ (\text{Oseen, } \mathrm{Re} \ll 1),
 //!   \qquad C_d = \frac{F}{\tfrac12\rho U^2\,\tfrac\pi4 d^2}\ \text{against Clift, Grace \& Weber}.$$
@@ -154,7 +153,7 @@ impl UnboundedSphere {
 }
 
 /// `run` at the stability step limit, to the kind's steady tolerance.
-fn at_the_stability_limit(run: UnboundedSphere) -> UnboundedSphere {
+pub(super) fn at_the_stability_limit(run: UnboundedSphere) -> UnboundedSphere {
     UnboundedSphere {
         stability: true,
         tolerance: KIND_TOLERANCE,

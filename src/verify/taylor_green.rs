@@ -13,7 +13,11 @@
 //! order is judged on the finer refinement (the asymptotic one); its errors are also compared
 //! with the uniform grid's at the same spacing, $E_u(w) = E_u(n) (w\,n/2\pi)^2$ from the uniform
 //! run of the same $n$, at the core's $h$ and at the widest cell's $1.46 h$. The largest error
-//! sits in the widest cells, at the periodic seam, where the widths peak.
+//! sits in the widest cells, at the periodic seam, where the widths peak. The same study in the
+//! vortex's Stokes limit (amplitude $10^{-4}$, so advection, $\propto U^2$, drops out) splits the
+//! error: on the uniform grid the amplitude changes nothing, since the discrete advection of the
+//! single mode is a discrete gradient there and the projection removes it; on a stretched grid
+//! it is not, so advection adds an error that the uniform grid's figure never had.
 
 use super::Outcome;
 use crate::fluid::{FluidProperties, FluidSolver, FluidState, SolverSettings};
@@ -56,9 +60,16 @@ fn stretched_grid(n: usize) -> Grid {
     )
 }
 
-/// Fills `u`, `v` at time `t` on their faces.
-fn exact_velocity(grid: &Grid, t: f64, velocity: &mut [Field; 3]) {
-    let f = (-2.0 * NU * t).exp();
+/// The vortex's amplitude $U$ of the order studies.
+const AMPLITUDE: f64 = 1.0;
+
+/// An amplitude at which advection ($\propto U^2$) is $10^{-4}$ of its share at `AMPLITUDE`
+/// against the viscous term ($\propto U$): the Stokes limit of the same vortex.
+const STOKES_AMPLITUDE: f64 = 1e-4;
+
+/// Fills `u`, `v` of the vortex of `amplitude` at time `t` on their faces.
+fn exact_velocity(grid: &Grid, t: f64, amplitude: f64, velocity: &mut [Field; 3]) {
+    let f = amplitude * (-2.0 * NU * t).exp();
     let n = grid.cells[0];
     debug_assert_eq!(grid.cells[1], n);
     for j in 1..=n {
@@ -83,8 +94,9 @@ fn coupled_newtonian() -> Rheology {
     Rheology::PowerLaw(PowerLaw::new(NU, 1.0, 1e-8).expect("valid power law"))
 }
 
-/// Runs to `T_END` with `steps` steps on `grid` and returns the final velocity.
-fn run(grid: Grid, steps: usize, rheology: Rheology) -> [Field; 3] {
+/// Runs the vortex of `amplitude` to `T_END` with `steps` steps on `grid` and returns the final
+/// velocity.
+fn run(grid: Grid, steps: usize, rheology: Rheology, amplitude: f64) -> [Field; 3] {
     let n = grid.cells[0];
     let props = FluidProperties {
         density: 1.0,
@@ -99,12 +111,12 @@ fn run(grid: Grid, steps: usize, rheology: Rheology) -> [Field; 3] {
         max_iterations: 200,
     };
     let mut state = FluidState::at_rest(&grid);
-    exact_velocity(&grid, 0.0, &mut state.velocity);
+    exact_velocity(&grid, 0.0, amplitude, &mut state.velocity);
     for j in 1..=n {
         for i in 1..=n {
             let (x, y) = (grid.centre(0, i), grid.centre(1, j));
             for k in 1..=DEPTH {
-                let p = 0.25 * ((2.0 * x).cos() + (2.0 * y).cos());
+                let p = 0.25 * amplitude * amplitude * ((2.0 * x).cos() + (2.0 * y).cos());
                 state.pressure.set(i, j, k, p);
             }
         }
@@ -156,23 +168,23 @@ fn order_outcome(
     }
 }
 
-/// The max-norm errors at t = 1 on the grids `make(n)` for n = 16, 32, 64, with Δt a quarter of
-/// the core's spacing (CFL 0.5 in 2-D).
-fn spatial_errors(make: fn(usize) -> Grid, rheology: Rheology) -> [f64; 3] {
+/// The max-norm errors at t = 1 over the amplitude, on the grids `make(n)` for n = 16, 32, 64,
+/// with Δt a quarter of the core's spacing (CFL 0.5 in 2-D at `AMPLITUDE`).
+fn spatial_errors(make: fn(usize) -> Grid, rheology: Rheology, amplitude: f64) -> [f64; 3] {
     [16usize, 32, 64].map(|n| {
         let grid = make(n);
         let steps = (T_END / (0.25 * grid.spacing[0])).ceil() as usize;
         let mut exact: [Field; 3] = std::array::from_fn(|_| Field::zeros([n, n, DEPTH]));
-        exact_velocity(&grid, T_END, &mut exact);
-        let numerical = run(grid, steps, rheology);
-        max_difference(n, &numerical, &exact)
+        exact_velocity(&grid, T_END, amplitude, &mut exact);
+        let numerical = run(grid, steps, rheology, amplitude);
+        max_difference(n, &numerical, &exact) / amplitude
     })
 }
 
 /// Observed spatial order, min over the two refinements 16→32→64.
 pub fn taylor_green_spatial_order() -> Outcome {
     let start = Instant::now();
-    let errors = spatial_errors(grid, NEWTONIAN);
+    let errors = spatial_errors(grid, NEWTONIAN, AMPLITUDE);
     let orders: Vec<f64> = errors.windows(2).map(|e| (e[0] / e[1]).log2()).collect();
     let detail = format!(
         "max-norm errors (16², 32², 64²): {:.3e} {:.3e} {:.3e}; orders {:.3} {:.3}",
@@ -190,31 +202,42 @@ pub fn taylor_green_spatial_order() -> Outcome {
 
 /// Observed spatial order on the stretched family over its finer refinement 32→64 (ratios
 /// 1.049 → 1.024), with the coarser one's and the errors against the uniform grid's at the
-/// core's spacing and at the widest cell's in the detail (module doc).
+/// core's spacing and at the widest cell's in the detail, at the vortex's amplitude and in its
+/// Stokes limit (module doc).
 pub fn taylor_green_stretched_order() -> Outcome {
     let start = Instant::now();
-    let errors = spatial_errors(stretched_grid, NEWTONIAN);
-    let uniform = spatial_errors(grid, NEWTONIAN);
+    let errors = spatial_errors(stretched_grid, NEWTONIAN, AMPLITUDE);
+    let uniform = spatial_errors(grid, NEWTONIAN, AMPLITUDE);
+    let stokes = spatial_errors(stretched_grid, NEWTONIAN, STOKES_AMPLITUDE);
+    let uniform_stokes = spatial_errors(grid, NEWTONIAN, STOKES_AMPLITUDE);
     let orders: Vec<f64> = errors.windows(2).map(|e| (e[0] / e[1]).log2()).collect();
-    // The stretched error over the uniform one at the spacing `width`, from the uniform h² law.
-    let against = |width: fn(&Grid) -> f64| -> Vec<f64> {
-        [16usize, 32, 64]
-            .iter()
-            .zip(errors.iter().zip(&uniform))
-            .map(|(&n, (&e, &u))| {
-                let scale = width(&stretched_grid(n)) * n as f64 / (2.0 * PI);
-                e / (u * scale * scale)
-            })
-            .collect()
+    // The stretched errors over the uniform ones at the spacing `width`, from the uniform h² law.
+    let against = |stretched: &[f64; 3], uniform: &[f64; 3], width: fn(&Grid) -> f64| {
+        let mut ratios = [0.0; 3];
+        for (m, n) in [16usize, 32, 64].into_iter().enumerate() {
+            let scale = width(&stretched_grid(n)) * n as f64 / (2.0 * PI);
+            ratios[m] = stretched[m] / (uniform[m] * scale * scale);
+        }
+        ratios
     };
-    let core = against(|g| g.spacing[0]);
-    let widest = against(|g| {
+    let core_spacing = |g: &Grid| g.spacing[0];
+    let widest_cell = |g: &Grid| {
         (1..=g.cells[0])
             .map(|i| g.axes[0].width(i))
             .fold(0.0, f64::max)
-    });
+    };
+    let core = against(&errors, &uniform, core_spacing);
+    let widest = against(&errors, &uniform, widest_cell);
+    let stokes_core = against(&stokes, &uniform_stokes, core_spacing);
+    let stokes_widest = against(&stokes, &uniform_stokes, widest_cell);
+    let uniform_change = uniform
+        .iter()
+        .zip(&uniform_stokes)
+        .map(|(a, b)| (a / b - 1.0).abs())
+        .fold(0.0, f64::max);
+    let triple = |v: &[f64; 3]| format!("{:.2} {:.2} {:.2}", v[0], v[1], v[2]);
     let detail = format!(
-        "max-norm errors (16², 32², 64², ratios {:.3} {:.3} {:.3}): {:.3e} {:.3e} {:.3e}; orders {:.3} {:.3}; over the uniform grid's at the core's spacing {:.2} {:.2} {:.2}, at the widest cell's (1.46 h) {:.2} {:.2} {:.2}",
+        "max-norm errors (16², 32², 64², ratios {:.3} {:.3} {:.3}): {:.3e} {:.3e} {:.3e}; orders {:.3} {:.3}; over the uniform grid's at the core's spacing {}, at the widest cell's (1.46 h) {}; in the Stokes limit (amplitude {STOKES_AMPLITUDE:e}) {:.3e} {:.3e} {:.3e}, over the uniform grid's at the core's spacing {}, at the widest cell's {}; the uniform grid's errors change by {uniform_change:.1e} from the Stokes limit (its advection of the single mode is a discrete gradient)",
         stretched_ratio(16),
         stretched_ratio(32),
         stretched_ratio(64),
@@ -223,12 +246,13 @@ pub fn taylor_green_stretched_order() -> Outcome {
         errors[2],
         orders[0],
         orders[1],
-        core[0],
-        core[1],
-        core[2],
-        widest[0],
-        widest[1],
-        widest[2]
+        triple(&core),
+        triple(&widest),
+        stokes[0],
+        stokes[1],
+        stokes[2],
+        triple(&stokes_core),
+        triple(&stokes_widest),
     );
     order_outcome(
         "taylor_green_stretched_order",
@@ -247,8 +271,8 @@ pub fn taylor_green_stretched_order() -> Outcome {
 /// because every difference acts along one axis with that axis's own metric).
 pub fn taylor_green_stretched_coupled() -> Outcome {
     let start = Instant::now();
-    let errors = spatial_errors(stretched_grid, coupled_newtonian());
-    let newtonian = spatial_errors(stretched_grid, NEWTONIAN);
+    let errors = spatial_errors(stretched_grid, coupled_newtonian(), AMPLITUDE);
+    let newtonian = spatial_errors(stretched_grid, NEWTONIAN, AMPLITUDE);
     let orders: Vec<f64> = errors.windows(2).map(|e| (e[0] / e[1]).log2()).collect();
     let deviation = errors
         .iter()
@@ -277,7 +301,7 @@ pub fn taylor_green_temporal_order() -> Outcome {
     let n = 32;
     let solutions: Vec<[Field; 3]> = [20usize, 40, 80, 160]
         .iter()
-        .map(|&s| run(grid(n), s, NEWTONIAN))
+        .map(|&s| run(grid(n), s, NEWTONIAN, AMPLITUDE))
         .collect();
     let differences: Vec<f64> = solutions
         .windows(2)

@@ -32,10 +32,10 @@
 //! many viscous times long, so the CFL path's thousands of steps buy nothing: the issue's
 //! Herschel–Bulkley case (n 0.6, Bi 10, Re 0.1, d/h 16, 25 d) is steady after 41 steps, and on
 //! its d/h 8, 4 d version a Δt held at a tenth of the limit gives the same drag, step for step,
-//! to 2e-5 (docs/PERFORMANCE.md). On that path the drag also has a slow tail, counted in steps: the
-//! forcing and the projection solved one after the other (docs/VALIDATION.md, "What the tail
-//! is, and the lever that removes it"): the kind's
-//! terminal test (1e-3 over the window) stops it about 0.25 % below the value it creeps on to,
+//! to 2e-5 (docs/PERFORMANCE.md). On that path the drag also has a slow tail, counted in steps,
+//! from the forcing and the projection solved one after the other (docs/VALIDATION.md, "What
+//! the tail is, and the lever that removes it"), and the kind's terminal test (1e-3 over the
+//! window) stops it about 0.25 % below the value it creeps on to,
 //! the one the CFL path approaches too. The CFL path is no alternative for these fluids (at d/h
 //! 8 it is still rising by 2e-6 of the drag a step after 280 steps); for a Newtonian one it is,
 //! so every other case takes `"cfl"` (a Newtonian sphere's tail at the stability limit is the
